@@ -1,0 +1,1 @@
+# client/: the desktop app. Filled in by the client issue.

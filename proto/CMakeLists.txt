@@ -1,0 +1,1 @@
+# proto/: the wire API (package motiongraph.v1). Filled in by the server issue.

@@ -1,0 +1,9 @@
+# server/: the gRPC adapter and the `motiongraph` command-line tool.
+add_executable(motiongraph
+  cli_main.cc
+  cli_inspect.cc
+)
+target_link_libraries(motiongraph PRIVATE motiongraph_common motiongraph_warnings
+)
+find_package(CLI11 CONFIG REQUIRED)
+target_link_libraries(motiongraph PRIVATE CLI11::CLI11)

@@ -1,0 +1,15 @@
+# tests/: mirrors the source tree; one test executable per library target.
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+add_library(motiongraph_test_util STATIC util/test_util.cc)
+target_include_directories(motiongraph_test_util PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(motiongraph_test_util PRIVATE
+  MOTIONGRAPH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_link_libraries(motiongraph_test_util PUBLIC motiongraph_common GTest::gtest GTest::gmock)
+
+add_subdirectory(common)
+add_subdirectory(bench)
+if(MOTIONGRAPH_FUZZ)
+  add_subdirectory(fuzz)
+endif()
