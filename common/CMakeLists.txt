@@ -7,14 +7,23 @@ add_library(motiongraph_common STATIC
   bvh_writer.cc
   clip.cc
   clip_stats.cc
+  distance_map.cc
+  distance_tile.cc
   file_io.cc
+  graph_build.cc
+  graph_file.cc
+  graph_sources.cc
   kinematics.cc
   mocap_loader.cc
+  motion_graph.cc
   number_format.cc
   resample.cc
   rotation.cc
+  scc.cc
   skeleton.cc
   text_scanner.cc
+  transition.cc
+  window_distance.cc
 )
 target_include_directories(motiongraph_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(motiongraph_common PRIVATE

@@ -1,11 +1,13 @@
 // AMC parsing: frame blocks of named bone lines -> frame-major quaternions.
 #include "common/amc_reader.h"
 
+#include <algorithm>
 #include <array>
 #include <vector>
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "common/file_io.h"
 #include "common/status_macros.h"
 #include "common/text_scanner.h"
@@ -26,6 +28,17 @@ struct JointDofs {
 };
 
 constexpr double kMaxAmcValue = 1e7;
+
+// An optionally signed run of digits (a frame number, perhaps out of range).
+bool IsInteger(absl::string_view token) {
+  if (!token.empty() && (token[0] == '-' || token[0] == '+'))
+    token.remove_prefix(1);
+  if (token.empty()) return false;
+  for (char c : token) {
+    if (c < '0' || c > '9') return false;
+  }
+  return true;
+}
 
 }  // namespace
 
@@ -63,6 +76,17 @@ absl::StatusOr<Clip> ParseAmc(absl::string_view file_label,
     }
     by_name.emplace(skeleton.names()[j], static_cast<int>(dofs.size()));
     dofs.push_back(d);
+  }
+  // Bone names may hold spaces; no name spans more tokens than this (bounds the
+  // prefix search below, which would otherwise be quadratic in the tokens of a
+  // line).
+  std::size_t max_name_tokens = 1;
+  {
+    std::vector<absl::string_view> parts;
+    for (const JointDofs& d : dofs) {
+      SplitWhitespace(skeleton.names()[d.joint], parts);
+      max_name_tokens = std::max(max_name_tokens, parts.size());
+    }
   }
 
   LineScanner s(file_label, text);
@@ -134,6 +158,11 @@ absl::StatusOr<Clip> ParseAmc(absl::string_view file_label,
                                   glm::quat(1, 0, 0, 0));
       continue;
     }
+    if (t.size() == 1 && IsInteger(t[0])) {
+      return s.Error(absl::StrCat("frame number ", QuoteToken(t[0]),
+                                  " out of range: expected at most ",
+                                  1ll << 40));
+    }
     if (clip.num_frames() == 0) {
       return s.Error(absl::StrCat(
           "expected a frame number before bone data, got ", QuoteToken(t[0])));
@@ -142,7 +171,8 @@ absl::StatusOr<Clip> ParseAmc(absl::string_view file_label,
     // known bone that leaves exactly its number of values.
     int which = -1;
     std::size_t name_tokens = 0;
-    for (std::size_t k = 1; k < t.size() || k == 1; ++k) {
+    const std::size_t max_k = std::min(t.size(), max_name_tokens);
+    for (std::size_t k = max_k; k >= 1; --k) {
       absl::string_view name = t[0];
       if (k > 1) {
         joined.assign(t[0].data(), t[0].size());
@@ -156,14 +186,17 @@ absl::StatusOr<Clip> ParseAmc(absl::string_view file_label,
         name_tokens = k;
         break;
       }
-      if (k >= t.size()) break;
     }
     if (which < 0) {
-      auto it = by_name.find(t[0]);
-      if (it != by_name.end()) {
-        return s.Error(absl::StrCat("bone '", t[0], "' expects ",
-                                    dofs[it->second].num_values,
-                                    " values, got ", t.size() - 1));
+      // The longest prefix naming a bone with DOFs: its value count is wrong.
+      for (std::size_t k = max_k; k >= 1; --k) {
+        joined = absl::StrJoin(t.begin(), t.begin() + k, " ");
+        auto it = by_name.find(joined);
+        if (it != by_name.end()) {
+          return s.Error(absl::StrCat("bone '", joined, "' expects ",
+                                      dofs[it->second].num_values,
+                                      " values, got ", t.size() - k));
+        }
       }
       if (skeleton.FindJoint(t[0]) >= 0) {
         return s.Error(

@@ -1,6 +1,7 @@
 // ASF parsing: sections, bone blocks, hierarchy -> SkeletonBuilder.
 #include "common/asf_reader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -65,10 +66,14 @@ class AsfParser {
   std::string name_;
   double length_multiplier_ = 1.0;  // `:units length`
   bool degrees_ = true;
+  int root_line_ = 0;  // The ':root' line, for messages about the root joint.
   bool seen_root_ = false, seen_bonedata_ = false, seen_hierarchy_ = false;
   AsfRoot root_;
   std::vector<AsfBone> bones_;
   absl::flat_hash_map<std::string, int> bone_index_;
+  // Most tokens in a bone name ("left arm": 2); bounds the name search in
+  // MatchName.
+  std::size_t max_name_tokens_ = 1;
 };
 
 bool IsKeyword(absl::string_view line) {
@@ -170,9 +175,11 @@ absl::Status AsfParser::ParseUnits() {
     if (t.size() != 2) return s_.Error("expected '<unit> <value>' in :units");
     if (EqualsIgnoreCase(t[0], "length")) {
       double v;
-      if (!ParseFiniteDouble(t[1], &v) || v <= 0.0) {
+      // One file unit is 1/v inch. Bound v so that AMC positions (up to 1e7
+      // units) stay finite in metres.
+      if (!ParseFiniteDouble(t[1], &v) || v < 1e-6 || v > 1e6) {
         return s_.Error(absl::StrCat("length unit ", QuoteToken(t[1]),
-                                     " must be positive"));
+                                     " must be in [1e-6, 1e6]"));
       }
       length_multiplier_ = v;
     } else if (EqualsIgnoreCase(t[0], "angle")) {
@@ -199,6 +206,7 @@ absl::Status AsfParser::ParseUnits() {
 absl::Status AsfParser::ParseRoot() {
   if (seen_root_) return s_.Error("second ':root' section");
   seen_root_ = true;
+  root_line_ = s_.line_number();
   while (s_.NextNonBlank()) {
     if (IsKeyword(s_.line())) {
       s_.Unread();
@@ -259,9 +267,10 @@ absl::Status AsfParser::ParseBoneData() {
       return s_.Error(absl::StrCat("expected 'begin' of a bone, got ",
                                    QuoteToken(s_.line())));
     }
-    if (bones_.size() >= Skeleton::kMaxJoints / 2) {
+    // Each bone may add an end site: root + 2 joints per bone must fit.
+    if (bones_.size() >= (Skeleton::kMaxJoints - 1) / 2) {
       return s_.Error(
-          absl::StrCat("more than ", Skeleton::kMaxJoints / 2, " bones"));
+          absl::StrCat("more than ", (Skeleton::kMaxJoints - 1) / 2, " bones"));
     }
     AsfBone bone;
     bone.line = s_.line_number();
@@ -278,6 +287,10 @@ absl::Status AsfParser::ParseBoneData() {
                         absl::StrCat("bone '", bone.name,
                                      "' needs 'direction' and 'length'"));
     }
+    max_name_tokens_ =
+        std::max(max_name_tokens_,
+                 static_cast<std::size_t>(
+                     std::count(bone.name.begin(), bone.name.end(), ' ') + 1));
     bones_.push_back(std::move(bone));
   }
   return s_.Error(
@@ -300,7 +313,9 @@ absl::Status AsfParser::ParseBone(AsfBone& bone) {
       if (t.size() != 2 || !ParseInt(t[1], 0, 1 << 30, &id))
         return s_.Error("'id' expects an integer");
     } else if (EqualsIgnoreCase(key, "name")) {
-      absl::string_view rest = TrimWhitespace(s_.line().substr(4));
+      // Runs of blanks inside a name become one space, the way :hierarchy and
+      // AMC lines are matched ("left\tarm" is "left arm").
+      const std::string rest = absl::StrJoin(t.begin() + 1, t.end(), " ");
       if (rest.empty()) return s_.Error("'name' expects a bone name");
       bone.name = std::string(rest);
     } else if (EqualsIgnoreCase(key, "direction")) {
@@ -412,8 +427,10 @@ absl::Status AsfParser::ParseLimits(AsfBone& bone,
 
 bool AsfParser::MatchName(const std::vector<absl::string_view>& t,
                           std::size_t& i, std::string* name) {
-  // Longest run of tokens that names a bone (or "root").
-  for (std::size_t k = t.size() - i; k >= 1; --k) {
+  // Longest run of tokens that names a bone (or "root"). No name is longer than
+  // max_name_tokens_: without the bound a long line costs time cubic in its
+  // tokens.
+  for (std::size_t k = std::min(t.size() - i, max_name_tokens_); k >= 1; --k) {
     std::string candidate(t[i]);
     for (std::size_t n = 1; n < k; ++n)
       absl::StrAppend(&candidate, " ", t[i + n]);
@@ -482,6 +499,7 @@ absl::StatusOr<Skeleton> AsfParser::BuildSkeleton() {
       SkeletonSource{SourceFormat::kAsf, to_m, degrees_, label_});
   JointSpec root;
   root.name = "root";
+  root.source_line = root_line_;
   root.axis = euler(root_.orientation, root_.axis_order);
   root.channels = root_.order;
   root.offset_m = glm::vec3(root_.position * to_m);

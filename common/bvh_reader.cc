@@ -18,6 +18,7 @@ namespace {
 
 constexpr long long kMaxBvhFrames = 10'000'000;
 constexpr double kMaxBvhValue = 1e7;
+constexpr double kMinBvhFrameTime = 1e-4;  // 10 kHz
 
 struct Tok {
   absl::string_view text;
@@ -34,7 +35,7 @@ class BvhParser {
  public:
   BvhParser(absl::string_view label, absl::string_view text,
             const BvhReadOptions& options)
-      : s_(label, text), label_(label), options_(options) {}
+      : s_(label, text), text_(text), label_(label), options_(options) {}
 
   absl::StatusOr<BvhData> Parse();
 
@@ -50,6 +51,7 @@ class BvhParser {
   }
 
   LineScanner s_;
+  absl::string_view text_;
   std::string label_;
   BvhReadOptions options_;
   std::vector<Tok> toks_;
@@ -213,6 +215,13 @@ absl::Status BvhParser::ParseJoint(const std::string& parent, bool is_root) {
       ++pos_;
       MG_RETURN_IF_ERROR(ParseJoint(my_name, false));
     } else if (EqualsIgnoreCase(t->text, "End")) {
+      // End sites count against the joint limit too, and keep their line for
+      // the builder's messages.
+      const int end_line = t->line;
+      if (joints_.size() >= static_cast<std::size_t>(Skeleton::kMaxJoints)) {
+        return Error(
+            absl::StrCat("more than ", Skeleton::kMaxJoints, " joints"));
+      }
       ++pos_;
       MG_RETURN_IF_ERROR(Expect("Site"));
       MG_RETURN_IF_ERROR(Expect("{"));
@@ -226,6 +235,7 @@ absl::Status BvhParser::ParseJoint(const std::string& parent, bool is_root) {
       names_.insert(tip.spec.name);
       tip.spec.parent = my_name;
       tip.spec.end_site = true;
+      tip.spec.source_line = end_line;
       tip.spec.offset_m = glm::vec3(glm::dvec3(off[0], off[1], off[2]) *
                                     options_.metres_per_unit);
       tip.first_channel = num_channels_;
@@ -310,10 +320,13 @@ absl::Status BvhParser::ParseMotion(BvhData& out) {
   }
   MG_RETURN_IF_ERROR(header("Frame Time", &v));
   double frame_time = 0;
-  if (!ParseFiniteDouble(v, &frame_time) || frame_time <= 0.0 ||
+  // Clips hold at most 10 kHz (ValidateClip): shorter frame times are errors
+  // here, not later.
+  if (!ParseFiniteDouble(v, &frame_time) || frame_time < kMinBvhFrameTime ||
       frame_time > 10.0) {
-    return s_.Error(absl::StrCat(
-        "'Frame Time:' expects seconds in (0, 10], got ", QuoteToken(v)));
+    return s_.Error(absl::StrCat("'Frame Time:' expects seconds in [",
+                                 kMinBvhFrameTime, ", 10], got ",
+                                 QuoteToken(v)));
   }
   double rate = 1.0 / frame_time;
   // Files round the frame time (0.00833333 for 120 Hz): snap rates close to an
@@ -326,9 +339,13 @@ absl::Status BvhParser::ParseMotion(BvhData& out) {
   clip.frame_rate_hz = rate;
   clip.num_joints = num_joints;
   // Do not trust the header for allocation: a frame line holds at least 2 bytes
-  // per value.
+  // per value, so the rest of the text bounds the number of frames.
+  const std::size_t consumed = static_cast<std::size_t>(
+      s_.line().data() + s_.line().size() - text_.data());
+  const std::size_t remaining = text_.size() - std::min(consumed, text_.size());
   std::size_t cap = static_cast<std::size_t>(frames);
-  cap = std::min<std::size_t>(cap, 1 << 20);
+  cap = std::min<std::size_t>(
+      cap, remaining / (2 * std::max<std::size_t>(num_channels_, 1)) + 1);
   clip.root_positions.reserve(cap);
   clip.local_rotations.reserve(cap * num_joints);
   // Non-root position channels: first value per joint and axis, to check they

@@ -129,7 +129,10 @@ absl::StatusOr<BuiltSkeleton> SkeletonBuilder::Build() const {
     sk.parents_.push_back(
         parent[order[j]] < 0 ? -1 : out.spec_to_joint[parent[order[j]]]);
     sk.offsets_.push_back(s.offset_m);
-    sk.axes_.push_back(glm::normalize(s.axis));
+    // Renormalise only when needed, so re-building a stored skeleton keeps its
+    // exact bits.
+    const float len = glm::length(s.axis);
+    sk.axes_.push_back(std::fabs(len - 1.0f) > 1e-6f ? s.axis / len : s.axis);
     sk.end_site_.push_back(s.end_site ? 1 : 0);
     sk.channels_.insert(sk.channels_.end(), s.channels.begin(),
                         s.channels.end());

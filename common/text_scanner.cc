@@ -110,6 +110,7 @@ bool ParseFiniteDouble(absl::string_view token, double* value,
   if (*begin == '+')
     ++begin;  // from_chars rejects a leading '+'; files may have one.
   if (begin == end) return false;
+  if (begin != token.data() && (*begin == '+' || *begin == '-')) return false;
   // from_chars accepts "nan"/"inf"; only digits, sign, point and exponent are
   // numbers here.
   for (const char* p = begin; p != end; ++p) {
@@ -121,7 +122,18 @@ bool ParseFiniteDouble(absl::string_view token, double* value,
   }
   double v = 0;
   auto [ptr, ec] = std::from_chars(begin, end, v, std::chars_format::general);
-  if (ec != std::errc() || ptr != end) return false;
+  if (ec == std::errc::result_out_of_range && ptr == end) {
+    // With at most 64 characters a negative exponent cannot overflow: "1e-400"
+    // underflows, and is as good as zero.
+    const std::size_t e = token.find_last_of("eE");
+    if (e == absl::string_view::npos || e + 1 >= token.size() ||
+        token[e + 1] != '-') {
+      return false;
+    }
+    v = *begin == '-' ? -0.0 : 0.0;
+  } else if (ec != std::errc() || ptr != end) {
+    return false;
+  }
   if (!std::isfinite(v) || std::fabs(v) > max_magnitude) return false;
   *value = v;
   return true;
@@ -132,7 +144,10 @@ bool ParseInt(absl::string_view token, long long min, long long max,
   if (token.empty() || token.size() > 20) return false;
   const char* begin = token.data();
   const char* end = begin + token.size();
-  if (*begin == '+') ++begin;
+  if (*begin == '+') {
+    ++begin;
+    if (begin == end || *begin == '-') return false;  // "+-1"
+  }
   long long v = 0;
   auto [ptr, ec] = std::from_chars(begin, end, v);
   if (ec != std::errc() || ptr != end || v < min || v > max) return false;

@@ -1,7 +1,9 @@
 # server/: the gRPC adapter and the `motiongraph` command-line tool.
 add_executable(motiongraph
-  cli_main.cc
+  cli_build.cc
   cli_inspect.cc
+  cli_main.cc
+  progress_bar.cc
 )
 target_link_libraries(motiongraph PRIVATE motiongraph_common motiongraph_warnings
 )

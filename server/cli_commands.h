@@ -13,6 +13,7 @@ namespace motiongraph::cli {
 using Runner = std::function<int()>;
 
 void RegisterInspect(CLI::App& app, Runner& run);
+void RegisterBuild(CLI::App& app, Runner& run);
 
 }  // namespace motiongraph::cli
 

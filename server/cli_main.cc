@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   motiongraph::cli::Runner run;
   motiongraph::cli::RegisterInspect(app, run);
+  motiongraph::cli::RegisterBuild(app, run);
   CLI11_PARSE(app, argc, argv);
   return run ? run() : 1;
 }

@@ -10,3 +10,9 @@ add_executable(io_bench io_bench.cc)
 # the ratio compares algorithms, not compiler options.
 target_link_libraries(io_bench PRIVATE
   motiongraph_common motiongraph_warnings motiongraph_arch benchmark::benchmark)
+
+# graph_bench: the distance map (running-sum kernel against the naive reference in one run,
+# pairs/s) and whole graph builds on all 58 subject-16 clips at 120 and 30 Hz.
+add_executable(graph_bench graph_bench.cc)
+target_link_libraries(graph_bench PRIVATE
+  motiongraph_common motiongraph_warnings motiongraph_arch benchmark::benchmark)

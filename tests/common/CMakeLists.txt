@@ -4,13 +4,19 @@ add_executable(common_test
   asf_reader_test.cc
   bvh_reader_test.cc
   cross_format_test.cc
+  distance_map_test.cc
+  graph_build_test.cc
+  graph_file_test.cc
   kinematics_test.cc
   mocap_loader_test.cc
   real_data_test.cc
   resample_test.cc
   rotation_test.cc
+  scc_test.cc
   skeleton_test.cc
   text_scanner_test.cc
+  transition_test.cc
+  window_distance_test.cc
   writer_round_trip_test.cc
 )
 target_link_libraries(common_test PRIVATE motiongraph_test_util motiongraph_warnings

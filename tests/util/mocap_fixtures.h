@@ -1,0 +1,30 @@
+// Real-data fixtures for graph tests: subject 16 clips as a ClipDatabase.
+#ifndef MOTIONGRAPH_TESTS_UTIL_MOCAP_FIXTURES_H_
+#define MOTIONGRAPH_TESTS_UTIL_MOCAP_FIXTURES_H_
+
+#include <memory>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "common/graph_sources.h"
+#include "tests/util/test_util.h"
+
+namespace motiongraph::testing {
+
+// Subject 16 clips matching `glob`, resampled to `fps` (0: 120 Hz source).
+inline absl::StatusOr<GraphSources> Subject16(const std::string& glob,
+                                              double fps) {
+  GraphSourceOptions o;
+  o.data_dir = DataPath("16");
+  o.clip_glob = glob;
+  o.fps = fps;
+  return LoadGraphSources(o);
+}
+
+// The straight and veering walks of subject 16.
+inline constexpr const char* kWalkClips =
+    "16_1[1-6],16_2[1-6],16_3[1-2],16_47,16_58";
+
+}  // namespace motiongraph::testing
+
+#endif  // MOTIONGRAPH_TESTS_UTIL_MOCAP_FIXTURES_H_
