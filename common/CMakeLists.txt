@@ -13,16 +13,23 @@ add_library(motiongraph_common STATIC
   graph_build.cc
   graph_file.cc
   graph_sources.cc
+  json.cc
   kinematics.cc
+  metrics.cc
   mocap_loader.cc
+  motion_io.cc
   motion_graph.cc
   number_format.cc
+  path.cc
+  path_io.cc
+  path_search.cc
   resample.cc
   rotation.cc
   scc.cc
   skeleton.cc
   text_scanner.cc
   transition.cc
+  walk.cc
   window_distance.cc
 )
 target_include_directories(motiongraph_common PUBLIC ${PROJECT_SOURCE_DIR})

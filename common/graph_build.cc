@@ -156,6 +156,33 @@ absl::StatusOr<BuiltGraph> BuildMotionGraph(
                 return x.a != y.a ? x.a < y.a : x.b < y.b;
               });
   }
+  if (o.min_transition_spacing_s > 0 && accepted.size() > 1) {
+    // Greedy non-maximum suppression, best first; ties broken by (a, b) for
+    // determinism.
+    const int r = std::max(
+        1, static_cast<int>(std::lround(o.min_transition_spacing_s * fps)));
+    std::vector<Candidate> order = accepted;
+    std::stable_sort(order.begin(), order.end(),
+                     [](const Candidate& x, const Candidate& y) {
+                       return x.distance < y.distance;
+                     });
+    std::vector<Candidate> kept;
+    std::map<std::pair<int, int>, std::vector<std::pair<int, int>>> by_pair;
+    for (const Candidate& c : order) {
+      auto& near = by_pair[{db.ClipOf(c.a), db.ClipOf(c.b)}];
+      bool close = false;
+      for (const auto& [a, b] : near)
+        close |= std::abs(a - c.a) < r && std::abs(b - c.b) < r;
+      if (close) continue;
+      near.emplace_back(c.a, c.b);
+      kept.push_back(c);
+    }
+    std::sort(kept.begin(), kept.end(),
+              [](const Candidate& x, const Candidate& y) {
+                return x.a != y.a ? x.a < y.a : x.b < y.b;
+              });
+    accepted = std::move(kept);
+  }
   rep.accepted = static_cast<int>(accepted.size());
   if (accepted.empty()) {
     return absl::FailedPreconditionError(absl::StrFormat(
@@ -193,10 +220,28 @@ absl::StatusOr<BuiltGraph> BuildMotionGraph(
   }
   std::vector<GraphNode> nodes;
   std::vector<int> clip_first_node(db.num_clips() + 1, 0);
+  const int max_segment =
+      o.max_segment_s > 0
+          ? std::max(1, static_cast<int>(std::lround(o.max_segment_s * fps)))
+          : 0;
   for (int c = 0; c < db.num_clips(); ++c) {
     std::vector<int>& f = node_frames[c];
     std::sort(f.begin(), f.end());
     f.erase(std::unique(f.begin(), f.end()), f.end());
+    if (max_segment > 0) {
+      // Split long gaps evenly so no segment exceeds max_segment frames.
+      std::vector<int> split;
+      for (std::size_t i = 0; i + 1 < f.size(); ++i) {
+        split.push_back(f[i]);
+        const int gap = f[i + 1] - f[i];
+        const int pieces = (gap + max_segment - 1) / max_segment;
+        for (int p = 1; p < pieces; ++p)
+          split.push_back(
+              f[i] + static_cast<int>(std::lround(double(gap) * p / pieces)));
+      }
+      split.push_back(f.back());
+      f = std::move(split);
+    }
     clip_first_node[c] = static_cast<int>(nodes.size());
     for (int frame : f) nodes.push_back(GraphNode{c, frame});
   }

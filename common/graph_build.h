@@ -38,6 +38,14 @@ struct GraphBuildOptions {
   std::vector<double> joint_weights;  // Per joint; empty means uniform.
   int threads = 0;                    // 0: all hardware threads.
   bool prune = true;  // Keep only the largest strongly connected component.
+  // Clip segments longer than this are split by extra nodes (with no
+  // transitions), so a search never commits to more motion than it has looked
+  // at. 0 keeps Kovar's maximal segments.
+  double max_segment_s = 0.5;
+  // Of accepted minima closer than this (in both window starts, same clip
+  // pair), keep only the best: valleys of the map hold runs of near-identical
+  // minima a few frames apart. 0: keep all.
+  double min_transition_spacing_s = 0.0;
   // (stage, fraction done in [0, 1]) from the calling thread.
   std::function<void(absl::string_view, double)> progress;
 };

@@ -135,6 +135,9 @@ std::string DescribeBuild(const GraphSourceOptions& s,
                           b.keep_fraction);
   }
   absl::StrAppendFormat(&out, "stride: %d\n", b.stride);
+  absl::StrAppendFormat(&out, "max_segment_s: %.6g\n", b.max_segment_s);
+  absl::StrAppendFormat(&out, "min_transition_spacing_s: %.6g\n",
+                        b.min_transition_spacing_s);
   absl::StrAppendFormat(
       &out, "alignment: %s\n",
       b.alignment == Alignment::kOptimal ? "optimal" : "first_frame");

@@ -176,6 +176,12 @@ void RegisterBuild(CLI::App& app, Runner& run) {
                   "Sidecar of '<clip glob> <label>' lines");
   cmd->add_option("--threads", args->build.threads,
                   "Worker threads (0 = all cores)");
+  cmd->add_option("--max-segment", args->build.max_segment_s,
+                  "Split clip segments longer than this (s)")
+      ->capture_default_str();
+  cmd->add_option("--transition-spacing", args->build.min_transition_spacing_s,
+                  "Keep only the best of minima closer than this (s) in both clips")
+      ->capture_default_str();
   cmd->add_flag("--no-prune", args->no_prune,
                 "Keep every component (for inspection only)");
   cmd->add_flag("--quiet", args->quiet, "No progress bar");

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   motiongraph::cli::Runner run;
   motiongraph::cli::RegisterInspect(app, run);
   motiongraph::cli::RegisterBuild(app, run);
+  motiongraph::cli::RegisterSynth(app, run);
   CLI11_PARSE(app, argc, argv);
   return run ? run() : 1;
 }

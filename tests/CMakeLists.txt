@@ -9,6 +9,12 @@ target_compile_definitions(motiongraph_test_util PRIVATE
 target_link_libraries(motiongraph_test_util PUBLIC motiongraph_common GTest::gtest GTest::gmock)
 
 add_subdirectory(common)
+if(MOTIONGRAPH_SERVER)
+  add_subdirectory(server)
+endif()
+if(MOTIONGRAPH_BUILD_CLIENT)
+  add_subdirectory(client)
+endif()
 add_subdirectory(bench)
 if(MOTIONGRAPH_FUZZ)
   add_subdirectory(fuzz)

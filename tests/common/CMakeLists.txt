@@ -7,8 +7,12 @@ add_executable(common_test
   distance_map_test.cc
   graph_build_test.cc
   graph_file_test.cc
+  json_test.cc
   kinematics_test.cc
   mocap_loader_test.cc
+  path_io_test.cc
+  path_search_test.cc
+  path_test.cc
   real_data_test.cc
   resample_test.cc
   rotation_test.cc

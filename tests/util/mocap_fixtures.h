@@ -21,9 +21,9 @@ inline absl::StatusOr<GraphSources> Subject16(const std::string& glob,
   return LoadGraphSources(o);
 }
 
-// The straight and veering walks of subject 16.
+// The 24 walking clips of subject 16: straight, veering and 90-degree turns.
 inline constexpr const char* kWalkClips =
-    "16_1[1-6],16_2[1-6],16_3[1-2],16_47,16_58";
+    "16_1[1-9],16_2[0-9],16_3[0-2],16_47,16_58";
 
 }  // namespace motiongraph::testing
 

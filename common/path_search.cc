@@ -1,0 +1,340 @@
+// Incremental branch and bound over graph walks (see path_search.h).
+#include "common/path_search.h"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "absl/strings/str_cat.h"
+
+namespace motiongraph {
+namespace {
+
+double ThreadCpuSeconds() {
+  struct timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+// Where a partial walk stands before its next edge.
+struct State {
+  int node = -1;     // -1: the start, before any edge
+  PlanarPose pose;   // placement of the next edge
+  double arc = 0;    // root arc length at the next frame
+  int frames = 0;    // frames used in this horizon
+  double error = 0;  // accumulated error in this horizon
+};
+
+struct Child {
+  int edge;
+  int frames;  // frames of the edge inside the horizon (up to the halt)
+  double error;
+  bool halted;
+  double order;  // mean error per frame: the exploration order
+};
+
+// One DFS level: a state and its (sorted) children in the shared child stack.
+struct Level {
+  State state;
+  std::size_t child_begin;
+  std::size_t child_end;
+  std::size_t next;
+  int via_edge;  // edge that led here (-1 at the root)
+  int via_frames;
+};
+
+class HorizonSearch {
+ public:
+  HorizonSearch(const MotionGraph& g, const EdgeTracks& t, const Path& p,
+                const SearchOptions& o, int horizon)
+      : g_(g),
+        t_(t),
+        p_(p),
+        o_(o),
+        n_(horizon),
+        halt_arc_(o.halt_min_fraction * p.length_m()),
+        halt_r2_(o.halt_radius_m * o.halt_radius_m),
+        end_(p.end()) {}
+
+  // Evaluates `edge` placed at `s` (at most `budget` frames). Stops early,
+  // returning false, once the state's error plus the edge's reaches `bound`.
+  bool Evaluate(int edge, const State& s, int budget, double bound,
+                Child* out) const {
+    const GraphEdge& e = g_.edges()[edge];
+    const int begin = t_.begin[edge];
+    const int frames = std::min(e.num_frames, budget);
+    const double c = std::cos(s.pose.heading_rad),
+                 sn = std::sin(s.pose.heading_rad);
+    const double px = s.pose.position_m.x, pz = s.pose.position_m.y;
+    double err = 0;
+    for (int i = 0; i < frames; ++i) {
+      const glm::vec2 l = t_.local_xz[begin + i];
+      const double x = px + l.x * c + l.y * sn;
+      const double z = pz - l.x * sn + l.y * c;
+      const double arc = s.arc + t_.arc[begin + i];
+      const glm::dvec2 q = p_.At(arc);
+      const double dx = x - q.x, dz = z - q.y;
+      err += dx * dx + dz * dz;
+      if (s.error + err >= bound) return false;
+      if (arc >= halt_arc_) {
+        const double ex = x - end_.x, ez = z - end_.y;
+        if (ex * ex + ez * ez <= halt_r2_) {
+          *out = Child{edge, i + 1, err, true, err / (i + 1)};
+          return true;
+        }
+      }
+    }
+    *out = Child{edge, frames, err, false, err / std::max(1, frames)};
+    return true;
+  }
+
+  State Next(const State& s, const Child& c) const {
+    const GraphEdge& e = g_.edges()[c.edge];
+    State n;
+    n.node = e.to;
+    n.pose = Advance(e, s.pose);
+    n.arc = s.arc + t_.end_arc[c.edge];
+    n.frames = s.frames + c.frames;
+    n.error = s.error + c.error;
+    return n;
+  }
+
+  // Children of `s` that can still beat `bound`, appended to children_ in
+  // exploration order.
+  void Expand(const State& s, const std::vector<int>* roots) {
+    const std::size_t first = children_.size();
+    const int budget = n_ - s.frames;
+    const double bound =
+        o_.exhaustive ? std::numeric_limits<double>::infinity() : best_;
+    auto consider = [&](int edge, const State& from) {
+      Child c;
+      if (Evaluate(edge, from, budget, bound, &c)) children_.push_back(c);
+    };
+    if (roots != nullptr) {
+      for (int e : *roots) consider(e, s);
+    } else {
+      for (int e : g_.out_edges(s.node)) consider(e, s);
+    }
+    std::sort(children_.begin() + first, children_.end(),
+              [](const Child& a, const Child& b) {
+                return a.order != b.order ? a.order < b.order : a.edge < b.edge;
+              });
+  }
+
+  // Runs the search from `start`. `roots` (first horizon only) lists candidate
+  // first edges, all placed at the start pose.
+  void Run(const State& start, const std::vector<int>* roots,
+           double cpu_deadline) {
+    best_ = std::numeric_limits<double>::infinity();
+    best_edges_.clear();
+    children_.clear();
+    levels_.clear();
+    levels_.push_back(Level{start, 0, 0, 0, -1, 0});
+    Expand(start, roots);
+    levels_.back().child_end = children_.size();
+    while (!levels_.empty()) {
+      Level& top = levels_.back();
+      if (top.next == top.child_end) {
+        children_.resize(top.child_begin);
+        levels_.pop_back();
+        continue;
+      }
+      const Child c = children_[top.next++];
+      const double err = top.state.error + c.error;
+      if (!o_.exhaustive && err >= best_) continue;
+      if (c.halted || top.state.frames + c.frames >= n_) {
+        if (err < best_) {
+          best_ = err;
+          best_edges_.clear();
+          for (std::size_t i = 1; i < levels_.size(); ++i) {
+            best_edges_.push_back({levels_[i].via_edge, levels_[i].via_frames});
+          }
+          best_edges_.push_back({c.edge, c.frames});
+          best_halted_ = c.halted;
+        }
+        continue;
+      }
+      if (++expansions_ % 1024 == 0) {
+        if (o_.cancel != nullptr &&
+            o_.cancel->load(std::memory_order_relaxed)) {
+          cancelled_ = true;
+          return;
+        }
+        if (ThreadCpuSeconds() > cpu_deadline && !best_edges_.empty()) {
+          time_guard_ = true;
+          return;
+        }
+      }
+      if (expansions_ - start_expansions_ >= o_.max_expansions_per_horizon &&
+          !best_edges_.empty()) {
+        expansion_guard_ = true;
+        return;
+      }
+      const State next = Next(top.state, c);
+      const std::size_t child_begin = children_.size();
+      levels_.push_back(
+          Level{next, child_begin, child_begin, child_begin, c.edge, c.frames});
+      Expand(next, nullptr);
+      levels_.back().child_end = children_.size();
+    }
+  }
+
+  void ResetGuards() { start_expansions_ = expansions_; }
+
+  double best_ = 0;
+  bool best_halted_ = false;
+  std::vector<std::pair<int, int>> best_edges_;  // (edge, frames)
+  std::int64_t expansions_ = 0, start_expansions_ = 0;
+  bool time_guard_ = false, expansion_guard_ = false, cancelled_ = false;
+
+ private:
+  const MotionGraph& g_;
+  const EdgeTracks& t_;
+  const Path& p_;
+  const SearchOptions& o_;
+  const int n_;
+  const double halt_arc_, halt_r2_;
+  const glm::dvec2 end_;
+  std::vector<Child> children_;
+  std::vector<Level> levels_;
+};
+
+}  // namespace
+
+std::vector<double> WalkDeviations(const MotionGraph& g, const EdgeTracks& t,
+                                   const Path& p, const Walk& walk) {
+  std::vector<double> out;
+  double arc = 0;
+  for (const PlacedEdge& pe : walk.edges) {
+    const int begin = t.begin[pe.edge];
+    for (int i = 0; i < pe.num_frames; ++i) {
+      const glm::dvec2 r =
+          pe.pose.position_m +
+          Rotate(pe.pose.heading_rad, glm::dvec2(t.local_xz[begin + i]));
+      const glm::dvec2 q = p.At(arc + t.arc[begin + i]);
+      out.push_back(glm::dot(r - q, r - q));
+    }
+    arc += t.end_arc[pe.edge];
+  }
+  (void)g;
+  return out;
+}
+
+absl::StatusOr<SearchResult> SearchPath(
+    const MotionGraph& g, const EdgeTracks& t, const Path& p,
+    const SearchOptions& o,
+    const std::function<bool(const SearchChunk&)>& on_chunk) {
+  if (g.edges().empty())
+    return absl::FailedPreconditionError("the graph has no edges");
+  if (!(o.horizon_s > 0) || o.horizon_s > 60) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("horizon_s ", o.horizon_s, ": expected (0, 60]"));
+  }
+  if (!(o.keep_ratio > 0) || o.keep_ratio > 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("keep_ratio ", o.keep_ratio, ": expected (0, 1]"));
+  }
+  if (!(o.halt_radius_m > 0) || !(o.halt_min_fraction >= 0) ||
+      o.halt_min_fraction > 1) {
+    return absl::InvalidArgumentError(
+        "halt_radius_m must be > 0 and halt_min_fraction in [0, 1]");
+  }
+  if (o.max_expansions_per_horizon < 1 || !(o.max_cpu_s_per_horizon > 0)) {
+    return absl::InvalidArgumentError("search guards must be positive");
+  }
+  const double cpu0 = ThreadCpuSeconds();
+  const double fps = g.frame_rate_hz();
+  const int n = std::max(1, static_cast<int>(std::lround(o.horizon_s * fps)));
+  const int keep = std::max(1, static_cast<int>(std::lround(o.keep_ratio * n)));
+  const double max_motion_s =
+      o.max_motion_s > 0 ? o.max_motion_s : 3.0 + 3.0 * p.length_m() / 0.5;
+  const int max_frames = static_cast<int>(std::ceil(max_motion_s * fps));
+  SearchResult result;
+  HorizonSearch hs(g, t, p, o, n);
+  // First horizon: every edge may start the walk, placed at the path's start
+  // and turned so the character's forward direction points along the path.
+  std::vector<int> roots(g.edges().size());
+  for (std::size_t e = 0; e < roots.size(); ++e) roots[e] = static_cast<int>(e);
+  State state;
+  state.pose.position_m = p.start();
+  state.pose.heading_rad = AngleOf(p.TangentAt(0)) - AngleOf(t.forward);
+  bool first = true;
+  while (true) {
+    hs.ResetGuards();
+    State start = state;
+    start.frames = 0;
+    start.error = 0;
+    hs.Run(start, first ? &roots : nullptr,
+           ThreadCpuSeconds() + o.max_cpu_s_per_horizon);
+    ++result.horizons;
+    result.expansions = hs.expansions_;
+    result.time_guard |= hs.time_guard_;
+    result.expansion_guard |= hs.expansion_guard_;
+    if (hs.cancelled_) {
+      result.cancelled = true;
+      break;
+    }
+    if (hs.best_edges_.empty())
+      return absl::InternalError("horizon search found no walk");
+    // Commit whole edges up to keep frames (at least one); a halting edge ends
+    // the walk.
+    SearchChunk chunk;
+    chunk.first_frame = result.num_frames;
+    chunk.path_length_m = p.length_m();
+    bool halted = false;
+    for (std::size_t i = 0; i < hs.best_edges_.size(); ++i) {
+      const auto [edge, frames] = hs.best_edges_[i];
+      const bool last_of_walk = i + 1 == hs.best_edges_.size();
+      const bool halts = last_of_walk && hs.best_halted_;
+      const GraphEdge& e = g.edges()[edge];
+      PlacedEdge placed{edge, state.pose, halts ? frames : e.num_frames};
+      // Exact error of the committed frames (the horizon may have cut the
+      // edge).
+      const int begin = t.begin[edge];
+      for (int f = 0; f < placed.num_frames; ++f) {
+        const glm::dvec2 r =
+            state.pose.position_m +
+            Rotate(state.pose.heading_rad, glm::dvec2(t.local_xz[begin + f]));
+        const glm::dvec2 q = p.At(state.arc + t.arc[begin + f]);
+        chunk.error_m2 += glm::dot(r - q, r - q);
+      }
+      chunk.edges.push_back(placed);
+      chunk.num_frames += placed.num_frames;
+      state.node = e.to;
+      state.pose = Advance(e, state.pose);
+      state.arc += t.end_arc[edge];
+      if (halts) {
+        halted = true;
+        break;
+      }
+      if (chunk.num_frames >= keep) break;
+    }
+    chunk.arc_m = state.arc;
+    result.num_frames += chunk.num_frames;
+    result.total_error_m2 += chunk.error_m2;
+    result.walk.edges.insert(result.walk.edges.end(), chunk.edges.begin(),
+                             chunk.edges.end());
+    const bool capped = !halted && result.num_frames >= max_frames;
+    chunk.final = halted || capped;
+    if (first) result.first_chunk_cpu_s = ThreadCpuSeconds() - cpu0;
+    first = false;
+    if (on_chunk && !on_chunk(chunk)) {
+      result.cancelled = true;
+      break;
+    }
+    if (halted) {
+      result.halted = true;
+      break;
+    }
+    if (capped) {
+      result.motion_cap = true;
+      break;
+    }
+  }
+  result.cpu_s = ThreadCpuSeconds() - cpu0;
+  return result;
+}
+
+}  // namespace motiongraph

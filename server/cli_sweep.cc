@@ -1,0 +1,1 @@
+// `motiongraph sweep` (being written).

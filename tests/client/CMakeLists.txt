@@ -1,0 +1,1 @@
+# Client tests (being written).

@@ -1,0 +1,233 @@
+// Path search: branch and bound equals exhaustive search, continuity of
+// synthesised motion, halting, guards, chunks delivered in order, and real-data
+// path following.
+#include "common/path_search.h"
+
+#include <random>
+
+#include "common/kinematics.h"
+#include "common/path_io.h"
+#include "tests/util/mocap_fixtures.h"
+#include "tests/util/synthetic_graph.h"
+
+namespace motiongraph {
+namespace {
+
+absl::StatusOr<BuiltGraph> SyntheticGraph(std::uint32_t seed) {
+  auto db = testing::RandomDatabase(seed, 4, 40);
+  if (db == nullptr) return absl::InternalError("synthetic database");
+  GraphBuildOptions o;
+  o.window_s = 0.3;
+  o.accept = AcceptRule::kBestFraction;
+  o.keep_fraction = 0.35;
+  return BuildMotionGraph(*db, {}, o);
+}
+
+std::vector<glm::dvec2> RandomPath(std::mt19937& rng) {
+  std::uniform_int_distribution<int> kind(0, 2);
+  std::uniform_real_distribution<double> size(1.0, 3.0);
+  switch (kind(rng)) {
+    case 0:
+      return CirclePath(size(rng));
+    case 1:
+      return LinePath(2 * size(rng));
+    default:
+      return ZigzagPath(size(rng), 3, 0.6);
+  }
+}
+
+TEST(PathSearchTest, BranchAndBoundEqualsExhaustiveSearch) {
+  std::mt19937 rng(17);
+  int compared = 0;
+  for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+    auto built = SyntheticGraph(seed);
+    if (!built.ok())
+      continue;  // Some random databases have no accepted transition.
+    const MotionGraph& g = built->graph;
+    const EdgeTracks tracks = EdgeTracks::Build(g);
+    for (int trial = 0; trial < 2; ++trial) {
+      ASSERT_OK_AND_ASSIGN(Path path,
+                           Path::FromPolyline(RandomPath(rng), 0.01));
+      SearchOptions o;
+      o.horizon_s = 1.2;  // 12 frames: exhaustive search stays small.
+      o.keep_ratio = 0.5;
+      o.max_motion_s = 8;
+      ASSERT_OK_AND_ASSIGN(SearchResult bb, SearchPath(g, tracks, path, o));
+      o.exhaustive = true;
+      ASSERT_OK_AND_ASSIGN(SearchResult ex, SearchPath(g, tracks, path, o));
+      EXPECT_FALSE(bb.expansion_guard || bb.time_guard || ex.expansion_guard ||
+                   ex.time_guard);
+      ASSERT_EQ(bb.walk.edges.size(), ex.walk.edges.size()) << "seed " << seed;
+      for (std::size_t i = 0; i < bb.walk.edges.size(); ++i) {
+        EXPECT_EQ(bb.walk.edges[i].edge, ex.walk.edges[i].edge)
+            << "seed " << seed << " edge " << i;
+      }
+      EXPECT_DOUBLE_EQ(bb.total_error_m2, ex.total_error_m2);
+      EXPECT_LE(bb.expansions, ex.expansions);
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 10);
+}
+
+TEST(PathSearchTest, ChunksArriveInOrderAndAddUpToTheResult) {
+  ASSERT_OK_AND_ASSIGN(BuiltGraph built, SyntheticGraph(3));
+  const EdgeTracks tracks = EdgeTracks::Build(built.graph);
+  ASSERT_OK_AND_ASSIGN(Path path, Path::FromPolyline(LinePath(6.0), 0.01));
+  int next_frame = 0, chunks = 0;
+  double error = 0;
+  bool saw_final = false;
+  SearchOptions o;
+  ASSERT_OK_AND_ASSIGN(
+      SearchResult r,
+      SearchPath(built.graph, tracks, path, o, [&](const SearchChunk& c) {
+        EXPECT_FALSE(saw_final);
+        EXPECT_EQ(c.first_frame, next_frame);
+        next_frame += c.num_frames;
+        error += c.error_m2;
+        saw_final = c.final;
+        ++chunks;
+        return true;
+      }));
+  EXPECT_TRUE(saw_final);
+  EXPECT_EQ(next_frame, r.num_frames);
+  EXPECT_EQ(chunks, r.horizons);
+  EXPECT_NEAR(error, r.total_error_m2, 1e-9 * std::max(1.0, error));
+  const std::vector<double> dev =
+      WalkDeviations(built.graph, tracks, path, r.walk);
+  double sum = 0;
+  for (double d : dev) sum += d;
+  EXPECT_NEAR(sum, r.total_error_m2, 1e-6 * std::max(1.0, sum));
+}
+
+TEST(PathSearchTest, StoppingFromTheCallbackCancels) {
+  ASSERT_OK_AND_ASSIGN(BuiltGraph built, SyntheticGraph(3));
+  const EdgeTracks tracks = EdgeTracks::Build(built.graph);
+  ASSERT_OK_AND_ASSIGN(Path path, Path::FromPolyline(LinePath(20.0), 0.01));
+  int chunks = 0;
+  ASSERT_OK_AND_ASSIGN(
+      SearchResult r,
+      SearchPath(built.graph, tracks, path, SearchOptions{},
+                 [&](const SearchChunk&) { return ++chunks < 2; }));
+  EXPECT_TRUE(r.cancelled);
+  EXPECT_EQ(chunks, 2);
+  std::atomic<bool> cancel{true};
+  SearchOptions o;
+  o.cancel = &cancel;
+  o.exhaustive = true;  // Enough expansions to reach a cancellation check.
+  ASSERT_OK_AND_ASSIGN(SearchResult c,
+                       SearchPath(built.graph, tracks, path, o));
+  EXPECT_TRUE(c.cancelled);
+}
+
+TEST(PathSearchTest, GuardsFireAndAreReported) {
+  ASSERT_OK_AND_ASSIGN(BuiltGraph built, SyntheticGraph(5));
+  const EdgeTracks tracks = EdgeTracks::Build(built.graph);
+  ASSERT_OK_AND_ASSIGN(Path path, Path::FromPolyline(CirclePath(2.0), 0.01));
+  SearchOptions o;
+  o.horizon_s = 3.0;
+  o.max_expansions_per_horizon = 3;
+  ASSERT_OK_AND_ASSIGN(SearchResult r,
+                       SearchPath(built.graph, tracks, path, o));
+  EXPECT_TRUE(r.expansion_guard);
+  EXPECT_GT(r.num_frames, 0);
+  o = {};
+  o.max_motion_s = 1.0;
+  ASSERT_OK_AND_ASSIGN(SearchResult capped,
+                       SearchPath(built.graph, tracks, path, o));
+  EXPECT_TRUE(capped.motion_cap);
+  EXPECT_FALSE(capped.halted);
+}
+
+TEST(PathSearchTest, RejectsBadOptions) {
+  ASSERT_OK_AND_ASSIGN(BuiltGraph built, SyntheticGraph(3));
+  const EdgeTracks tracks = EdgeTracks::Build(built.graph);
+  ASSERT_OK_AND_ASSIGN(Path path, Path::FromPolyline(LinePath(2.0), 0.01));
+  SearchOptions o;
+  o.horizon_s = 0;
+  EXPECT_STATUS(SearchPath(built.graph, tracks, path, o),
+                absl::StatusCode::kInvalidArgument, "horizon_s");
+  o = {};
+  o.keep_ratio = 1.5;
+  EXPECT_STATUS(SearchPath(built.graph, tracks, path, o),
+                absl::StatusCode::kInvalidArgument, "keep_ratio");
+  o = {};
+  o.halt_radius_m = -1;
+  EXPECT_STATUS(SearchPath(built.graph, tracks, path, o),
+                absl::StatusCode::kInvalidArgument, "halt_radius_m");
+}
+
+// Root position and heading never jump between consecutive frames, across edge
+// boundaries.
+void ExpectContinuous(const MotionGraph& g, const Clip& motion,
+                      double max_step_m, double max_turn_rad) {
+  double worst_step = 0, worst_turn = 0;
+  for (int f = 1; f < motion.num_frames(); ++f) {
+    const glm::vec3 d = motion.root_positions[f] - motion.root_positions[f - 1];
+    worst_step = std::max<double>(worst_step, std::hypot(d.x, d.z));
+    double turn = YawOf(glm::dquat(motion.rotations(f)[0])) -
+                  YawOf(glm::dquat(motion.rotations(f - 1)[0]));
+    while (turn > kPi) turn -= 2 * kPi;
+    while (turn < -kPi) turn += 2 * kPi;
+    worst_turn = std::max(worst_turn, std::fabs(turn));
+  }
+  EXPECT_LT(worst_step, max_step_m);
+  EXPECT_LT(worst_turn, max_turn_rad);
+  (void)g;
+}
+
+TEST(PathSearchTest, RandomWalksAreContinuousAndReproducible) {
+  ASSERT_OK_AND_ASSIGN(GraphSources src,
+                       testing::Subject16(testing::kWalkClips, 30.0));
+  ASSERT_OK_AND_ASSIGN(BuiltGraph built,
+                       BuildMotionGraph(*src.db, {}, GraphBuildOptions{}));
+  ASSERT_OK_AND_ASSIGN(Walk a, RandomWalk(built.graph, 20.0, 42));
+  ASSERT_OK_AND_ASSIGN(Walk b, RandomWalk(built.graph, 20.0, 42));
+  ASSERT_OK_AND_ASSIGN(Walk c, RandomWalk(built.graph, 20.0, 43));
+  ASSERT_EQ(a.edges.size(), b.edges.size());
+  for (std::size_t i = 0; i < a.edges.size(); ++i)
+    EXPECT_EQ(a.edges[i].edge, b.edges[i].edge);
+  EXPECT_GE(a.num_frames(), 600);
+  bool differs = a.edges.size() != c.edges.size();
+  for (std::size_t i = 0; !differs && i < a.edges.size(); ++i)
+    differs = a.edges[i].edge != c.edges[i].edge;
+  EXPECT_TRUE(differs);
+  // Walking at most ~2 m/s: under 0.1 m per frame at 30 Hz; heading under 0.3
+  // rad per frame.
+  ExpectContinuous(built.graph, WalkToClip(built.graph, a), 0.1, 0.3);
+  EXPECT_STATUS(RandomWalk(built.graph, 0, 1),
+                absl::StatusCode::kInvalidArgument, "seconds");
+}
+
+TEST(PathSearchTest, FollowsACircleOnRealWalksContinuouslyAndHalts) {
+  ASSERT_OK_AND_ASSIGN(GraphSources src,
+                       testing::Subject16(testing::kWalkClips, 30.0));
+  GraphBuildOptions build;
+  build.max_rms_m = 0.08;
+  build.min_transition_spacing_s = 0.2;
+  ASSERT_OK_AND_ASSIGN(BuiltGraph built, BuildMotionGraph(*src.db, {}, build));
+  const EdgeTracks tracks = EdgeTracks::Build(built.graph);
+  ASSERT_OK_AND_ASSIGN(Path path, Path::FromPolyline(CirclePath(1.41), 0.01));
+  ASSERT_OK_AND_ASSIGN(SearchResult r,
+                       SearchPath(built.graph, tracks, path, SearchOptions{}));
+  EXPECT_TRUE(r.halted);
+  const std::vector<double> dev =
+      WalkDeviations(built.graph, tracks, path, r.walk);
+  double sum = 0;
+  for (double d : dev) sum += d;
+  const double rms = std::sqrt(sum / dev.size());
+  std::printf(
+      "[search] circle r=1.41 m on walks at 30 Hz: %d frames, RMS deviation "
+      "%.4f m, "
+      "%lld expansions, %.1f ms CPU\n",
+      r.num_frames, rms, static_cast<long long>(r.expansions), 1000 * r.cpu_s);
+  EXPECT_LT(rms, 0.05);
+  ExpectContinuous(built.graph, WalkToClip(built.graph, r.walk), 0.1, 0.3);
+  // It ends near the path's end after covering most of it.
+  const Clip motion = WalkToClip(built.graph, r.walk);
+  const glm::vec3 last = motion.root_positions.back();
+  EXPECT_LT(glm::length(glm::dvec2(last.x, last.z) - path.end()), 0.3 + 1e-6);
+}
+
+}  // namespace
+}  // namespace motiongraph

@@ -1,0 +1,30 @@
+# libFuzzer targets for the mocap readers (configure with -DMOTIONGRAPH_FUZZ=ON and clang):
+#   cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 -DMOTIONGRAPH_FUZZ=ON
+# See README.md here for how to run them.
+if(MOTIONGRAPH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MOTIONGRAPH_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+
+  # The readers live in motiongraph_common: give it coverage instrumentation and the same
+  # sanitizers as the fuzzers. Link options are INTERFACE so every executable that links the
+  # static library (fuzzers, tests) also gets the sanitizer runtimes.
+  # -UNDEBUG keeps assert() live: a fuzzer should trip our own checks too.
+  set(MOTIONGRAPH_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=all
+      -fno-omit-frame-pointer -UNDEBUG)
+  target_compile_options(motiongraph_common PRIVATE -fsanitize=fuzzer-no-link ${MOTIONGRAPH_SANITIZE})
+  target_link_options(motiongraph_common INTERFACE -fsanitize=address,undefined)
+
+  # One executable per reader; each links the library and the shared invariant checks.
+  function(motiongraph_add_fuzzer name)
+    add_executable(${name} ${name}.cc invariants.h)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${name} PRIVATE motiongraph_common motiongraph_warnings)
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer ${MOTIONGRAPH_SANITIZE})
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  endfunction()
+
+  motiongraph_add_fuzzer(asf_fuzzer)
+  motiongraph_add_fuzzer(amc_fuzzer)
+  motiongraph_add_fuzzer(bvh_fuzzer)
+endif()
