@@ -31,7 +31,7 @@ struct GraphBuildOptions {
       1.0 /
       3.0;  // Transition and comparison window (k = round(window_s · fps)).
   AcceptRule accept = AcceptRule::kMaxRms;
-  double max_rms_m = 0.05;
+  double max_rms_m = 0.08;
   double keep_fraction = 0.6;
   int stride = 1;  // Distance-map resolution (1 = every frame).
   Alignment alignment = Alignment::kOptimal;
@@ -45,7 +45,7 @@ struct GraphBuildOptions {
   // Of accepted minima closer than this (in both window starts, same clip
   // pair), keep only the best: valleys of the map hold runs of near-identical
   // minima a few frames apart. 0: keep all.
-  double min_transition_spacing_s = 0.0;
+  double min_transition_spacing_s = 0.2;
   // (stage, fraction done in [0, 1]) from the calling thread.
   std::function<void(absl::string_view, double)> progress;
 };

@@ -32,7 +32,8 @@ struct Child {
   int frames;  // frames of the edge inside the horizon (up to the halt)
   double error;
   bool halted;
-  double order;  // mean error per frame: the exploration order
+  double order;     // mean error per frame: the exploration order
+  double last_arc;  // root arc length at the child's last evaluated frame
 };
 
 // One DFS level: a state and its (sorted) children in the shared child stack.
@@ -81,12 +82,17 @@ class HorizonSearch {
       if (arc >= halt_arc_) {
         const double ex = x - end_.x, ez = z - end_.y;
         if (ex * ex + ez * ez <= halt_r2_) {
-          *out = Child{edge, i + 1, err, true, err / (i + 1)};
+          *out = Child{edge, i + 1, err, true, err / (i + 1), arc};
           return true;
         }
       }
     }
-    *out = Child{edge, frames, err, false, err / std::max(1, frames)};
+    *out = Child{edge,
+                 frames,
+                 err,
+                 false,
+                 err / std::max(1, frames),
+                 s.arc + (frames > 0 ? t_.arc[begin + frames - 1] : 0.0f)};
     return true;
   }
 
@@ -129,6 +135,7 @@ class HorizonSearch {
            double cpu_deadline) {
     best_ = std::numeric_limits<double>::infinity();
     best_edges_.clear();
+    start_arc_ = start.arc;
     children_.clear();
     levels_.clear();
     levels_.push_back(Level{start, 0, 0, 0, -1, 0});
@@ -145,6 +152,9 @@ class HorizonSearch {
       const double err = top.state.error + c.error;
       if (!o_.exhaustive && err >= best_) continue;
       if (c.halted || top.state.frames + c.frames >= n_) {
+        // A complete walk must have made the minimum progress (or reached the
+        // end).
+        if (!c.halted && c.last_arc - start_arc_ < required_progress_) continue;
         if (err < best_) {
           best_ = err;
           best_edges_.clear();
@@ -173,6 +183,13 @@ class HorizonSearch {
         return;
       }
       const State next = Next(top.state, c);
+      // Infeasible: even at the graph's top speed it cannot make the required
+      // progress.
+      if (required_progress_ > 0 &&
+          next.arc + (n_ - next.frames - 1) * t_.max_step_m - start_arc_ <
+              required_progress_) {
+        continue;
+      }
       const std::size_t child_begin = children_.size();
       levels_.push_back(
           Level{next, child_begin, child_begin, child_begin, c.edge, c.frames});
@@ -185,6 +202,9 @@ class HorizonSearch {
 
   double best_ = 0;
   bool best_halted_ = false;
+  double required_progress_ =
+      0;  // metres of arc per horizon (0: no constraint)
+  double start_arc_ = 0;
   std::vector<std::pair<int, int>> best_edges_;  // (edge, frames)
   std::int64_t expansions_ = 0, start_expansions_ = 0;
   bool time_guard_ = false, expansion_guard_ = false, cancelled_ = false;
@@ -266,8 +286,17 @@ absl::StatusOr<SearchResult> SearchPath(
     State start = state;
     start.frames = 0;
     start.error = 0;
+    hs.required_progress_ = o.min_progress_m_s * n / fps;
     hs.Run(start, first ? &roots : nullptr,
            ThreadCpuSeconds() + o.max_cpu_s_per_horizon);
+    if (hs.best_edges_.empty() && !hs.cancelled_ && hs.required_progress_ > 0) {
+      // No walk can make the minimum progress from here: fall back to the plain
+      // objective.
+      hs.required_progress_ = 0;
+      hs.ResetGuards();
+      hs.Run(start, first ? &roots : nullptr,
+             ThreadCpuSeconds() + o.max_cpu_s_per_horizon);
+    }
     ++result.horizons;
     result.expansions = hs.expansions_;
     result.time_guard |= hs.time_guard_;

@@ -13,9 +13,10 @@
 // at least one) are committed and delivered at once through a callback; the
 // search then continues from where they end.
 //
-// Guards: a cap on expansions and on CPU time per horizon (the best walk found
-// so far is used and the result says which guard fired), a cap on total motion,
-// and cancellation.
+// Walks that cannot make the minimum progress are infeasible and cut (exactness
+// holds over the feasible walks). Guards: a cap on expansions and on CPU time
+// per horizon (the best walk found so far is used and the result says which
+// guard fired), a cap on total motion, and cancellation.
 #ifndef MOTIONGRAPH_COMMON_PATH_SEARCH_H_
 #define MOTIONGRAPH_COMMON_PATH_SEARCH_H_
 
@@ -39,7 +40,12 @@ struct SearchOptions {
   double halt_min_fraction =
       0.95;  // ... after covering this share of its length
   std::int64_t max_expansions_per_horizon = 5'000'000;
-  double max_cpu_s_per_horizon = 2.0;
+  double max_cpu_s_per_horizon = 0.5;
+  // Progress: a horizon's walk must advance the root's arc length by at least
+  // this speed times the horizon (unless it halts). The path error alone does
+  // not reward progress — standing still keeps it constant — so without this a
+  // walk may stand and never reach the end. 0 disables the constraint.
+  double min_progress_m_s = 0.3;
   // Cap on generated motion: 0 means 3 s + 3x the time to walk the path at 0.5
   // m/s.
   double max_motion_s = 0;

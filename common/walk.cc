@@ -110,6 +110,11 @@ EdgeTracks EdgeTracks::Build(const MotionGraph& g, double trajectory_s) {
     }
     (void)raw_next;
     t.end_arc[ei] = static_cast<float>(arc + glm::length(next - prev));
+    t.max_step_m = std::max(t.max_step_m, glm::length(next - prev));
+    for (int i = 1; i < e.num_frames; ++i) {
+      t.max_step_m = std::max<double>(
+          t.max_step_m, t.arc[t.begin[ei] + i] - t.arc[t.begin[ei] + i - 1]);
+    }
   }
   // Forward direction in the heading frame: the mean root velocity of the
   // clips.

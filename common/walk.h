@@ -66,6 +66,9 @@ struct EdgeTracks {
   // The direction the character walks in, in the root's heading frame (unit;
   // measured over the database), used to face a walk along a path.
   glm::dvec2 forward{0.0, 1.0};
+  // Largest arc-length increment between consecutive frames anywhere in the
+  // graph (metres).
+  double max_step_m = 0.0;
 
   // `trajectory_s` > 0 replaces the raw root by the character's trajectory: the
   // root averaged over a centred window of that many seconds within its clip

@@ -22,7 +22,7 @@ namespace {
 struct BuildArgs {
   GraphSourceOptions sources;
   GraphBuildOptions build;
-  std::string threshold = "rms:0.05";
+  std::string threshold = "rms:0.08";
   std::string alignment = "optimal";
   std::string weights;
   std::string out;
@@ -179,8 +179,9 @@ void RegisterBuild(CLI::App& app, Runner& run) {
   cmd->add_option("--max-segment", args->build.max_segment_s,
                   "Split clip segments longer than this (s)")
       ->capture_default_str();
-  cmd->add_option("--transition-spacing", args->build.min_transition_spacing_s,
-                  "Keep only the best of minima closer than this (s) in both clips")
+  cmd->add_option(
+         "--transition-spacing", args->build.min_transition_spacing_s,
+         "Keep only the best of minima closer than this (s) in both clips")
       ->capture_default_str();
   cmd->add_flag("--no-prune", args->no_prune,
                 "Keep every component (for inspection only)");

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   motiongraph::cli::RegisterInspect(app, run);
   motiongraph::cli::RegisterBuild(app, run);
   motiongraph::cli::RegisterSynth(app, run);
+  motiongraph::cli::RegisterSweep(app, run);
   CLI11_PARSE(app, argc, argv);
   return run ? run() : 1;
 }

@@ -1,1 +1,313 @@
-// `motiongraph sweep` (being written).
+// `motiongraph sweep`: the seed report's experiments on our data — its Table 1
+// (circle, straight line, a complex path on both graphs) and Tables 3–7
+// (threshold, window size, search depth, keep ratio, resolution on the circle)
+// — written as CSV and as markdown tables.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "common/file_io.h"
+#include "common/graph_build.h"
+#include "common/graph_sources.h"
+#include "common/metrics.h"
+#include "common/mocap_loader.h"
+#include "common/path_io.h"
+#include "common/path_search.h"
+#include "server/cli_commands.h"
+
+namespace motiongraph::cli {
+namespace {
+
+struct SweepArgs {
+  std::string data;
+  std::string out_dir = "sweep";
+  double fps = 120;
+  std::string all_clips = "16_*";
+  std::string walk_clips = "16_1[1-9],16_2[0-9],16_3[0-2],16_47,16_58";
+  std::string tables = "1,3,4,5,6,7";
+};
+
+struct Row {
+  std::string table, graph, path, parameter, value;
+  SynthesisMetrics m;
+  int transitions = 0;
+};
+
+std::string Csv(const Row& r) {
+  const SynthesisMetrics& m = r.m;
+  return absl::StrFormat(
+      "%s,%s,%s,%s,%s,%.6g,%.6g,%.5f,%.5f,%.6f,%.4f,%.6g,%d,%d,%d,%d,%d\n",
+      r.table, r.graph, r.path, r.parameter, r.value, m.total_path_error_m2,
+      m.mean_path_error_m2, m.rms_deviation_m, m.rms_cross_track_m,
+      m.avg_footslide_per_transition_frame_m, m.cpu_s, m.cpu_s_per_motion_s,
+      m.frames, m.transitions_used, r.transitions, m.halted ? 1 : 0,
+      m.guard_fired ? 1 : 0);
+}
+
+class Sweep {
+ public:
+  explicit Sweep(const SweepArgs& a) : a_(a) {}
+
+  absl::StatusOr<const GraphSources*> Sources(const std::string& glob) {
+    auto it = sources_.find(glob);
+    if (it != sources_.end()) return it->second.get();
+    GraphSourceOptions o;
+    o.data_dir = a_.data + "/16";
+    o.clip_glob = glob;
+    o.fps = a_.fps;
+    auto s = LoadGraphSources(o);
+    if (!s.ok()) return s.status();
+    auto ptr = std::make_unique<GraphSources>(*std::move(s));
+    const GraphSources* raw = ptr.get();
+    sources_[glob] = std::move(ptr);
+    return raw;
+  }
+
+  // Builds (or reuses) a graph for (clips, options) and runs one path.
+  absl::StatusOr<Row> Run(const std::string& glob,
+                          const GraphBuildOptions& build,
+                          const std::vector<glm::dvec2>& points,
+                          const SearchOptions& search) {
+    auto src = Sources(glob);
+    if (!src.ok()) return src.status();
+    const std::string key =
+        absl::StrCat(glob, "|", DescribeBuild({}, build), build.window_s);
+    auto it = graphs_.find(key);
+    if (it == graphs_.end()) {
+      auto built = BuildMotionGraph(*(*src)->db, {}, build);
+      if (!built.ok()) return built.status();
+      auto entry =
+          std::make_unique<Entry>(Entry{std::move(built->graph), {}, {}});
+      entry->tracks = EdgeTracks::Build(entry->graph);
+      entry->contacts = FootContacts::Build(entry->graph);
+      it = graphs_.emplace(key, std::move(entry)).first;
+    }
+    const Entry& e = *it->second;
+    auto path = Path::FromPolyline(points, 0.01);
+    if (!path.ok()) return path.status();
+    auto result = SearchPath(e.graph, e.tracks, *path, search);
+    if (!result.ok()) return result.status();
+    const Clip motion = WalkToClip(e.graph, result->walk);
+    const std::vector<double> dev =
+        WalkDeviations(e.graph, e.tracks, *path, result->walk);
+    Row row;
+    row.m =
+        ComputeMetrics(e.graph, e.contacts, result->walk, motion, dev, &*path);
+    row.m.cpu_s = result->cpu_s;
+    row.m.cpu_s_per_motion_s =
+        row.m.duration_s > 0 ? result->cpu_s / row.m.duration_s : 0;
+    row.m.halted = result->halted;
+    row.m.guard_fired = result->expansion_guard || result->time_guard;
+    row.transitions = static_cast<int>(e.graph.transitions().size());
+    return row;
+  }
+
+ private:
+  struct Entry {
+    MotionGraph graph;
+    EdgeTracks tracks;
+    FootContacts contacts;
+  };
+  const SweepArgs& a_;
+  std::map<std::string, std::unique_ptr<GraphSources>> sources_;
+  std::map<std::string, std::unique_ptr<Entry>> graphs_;
+};
+
+// The seed's base configuration (its Table 2) at full resolution.
+GraphBuildOptions SeedBuild() {
+  GraphBuildOptions b;
+  b.accept = AcceptRule::kBestFraction;
+  b.keep_fraction = 0.6;
+  b.window_s = 1.0 / 3.0;
+  return b;
+}
+
+std::string Markdown(const std::string& title, const std::string& column,
+                     const std::vector<Row>& rows) {
+  std::string out = absl::StrCat(
+      "### ", title, "\n\n| ", column,
+      " | Total Path Error (m²) | Path Error per Frame (m²) | RMS (m) | "
+      "Cross-track RMS (m) | Footslide per Transition Frame (m) | "
+      "CPU (s) | CPU per s of motion (ms) | Halted |\n"
+      "|---|---:|---:|---:|---:|---:|---:|---:|:-:|\n");
+  for (const Row& r : rows) {
+    absl::StrAppendFormat(
+        &out, "| %s | %.4g | %.4g | %.4f | %.4f | %.4f | %.3f | %.3g | %s |\n",
+        r.value, r.m.total_path_error_m2, r.m.mean_path_error_m2,
+        r.m.rms_deviation_m, r.m.rms_cross_track_m,
+        r.m.avg_footslide_per_transition_frame_m, r.m.cpu_s,
+        1000 * r.m.cpu_s_per_motion_s,
+        r.m.halted ? (r.m.guard_fired ? "yes (guard)" : "yes") : "no");
+  }
+  return out + "\n";
+}
+
+int RunSweep(SweepArgs a) {
+  if (a.data.empty()) a.data = MocapDataDirectory();
+  Sweep sweep(a);
+  std::vector<Row> all_rows;
+  std::string md = absl::StrFormat(
+      "## Sweep at %.0f Hz (motiongraph sweep --fps %.0f)\n\nBase "
+      "configuration (the seed's "
+      "Table 2): best 60%% of local minima, window 1/3 s, horizon 2 s, keep "
+      "50%%, full "
+      "resolution unless the table varies it. Circle radius 1.41 m (the seed's "
+      "25 units).\n\n",
+      a.fps, a.fps);
+  const auto circle = CirclePath(1.41);
+  int failures = 0;
+  auto run = [&](const std::string& table, const std::string& graph,
+                 const std::string& glob, const std::string& path_name,
+                 const std::vector<glm::dvec2>& pts, const std::string& param,
+                 const std::string& value, const GraphBuildOptions& b,
+                 const SearchOptions& s) -> Row {
+    std::fprintf(stderr, "sweep: table %s %s %s %s=%s\n", table.c_str(),
+                 graph.c_str(), path_name.c_str(), param.c_str(),
+                 value.c_str());
+    auto row = sweep.Run(glob, b, pts, s);
+    Row r;
+    if (!row.ok()) {
+      std::fprintf(stderr, "sweep:   failed: %s\n",
+                   row.status().ToString().c_str());
+      ++failures;
+    } else {
+      r = *row;
+    }
+    r.table = table;
+    r.graph = graph;
+    r.path = path_name;
+    r.parameter = param;
+    r.value = value;
+    all_rows.push_back(r);
+    return r;
+  };
+  auto want = [&](const char* t) { return absl::StrContains(a.tables, t); };
+  if (want("1")) {
+    for (const auto& [graph, glob] :
+         {std::pair{"all 58 clips", a.all_clips},
+          std::pair{"24 walking clips", a.walk_clips}}) {
+      std::vector<Row> rows;
+      for (const auto& [name, pts] :
+           {std::pair{"circle r=1.41 m", circle},
+            std::pair{"line 14.1 m", LinePath(14.1)},
+            std::pair{"figure-eight 3 m lobes", FigureEightPath(3.0)}}) {
+        rows.push_back(run("1", graph, glob, name, pts, "path", name,
+                           GraphBuildOptions{}, {}));
+      }
+      md +=
+          Markdown(absl::StrCat("Table 1 — paths, ", graph, " (our defaults)"),
+                   "Path", rows);
+    }
+  }
+  const std::string walks = a.walk_clips;
+  if (want("3")) {
+    std::vector<Row> rows;
+    for (double f : {0.2, 0.4, 0.6, 0.8, 1.0}) {
+      GraphBuildOptions b = SeedBuild();
+      b.keep_fraction = f;
+      rows.push_back(run("3", "walking", walks, "circle", circle, "threshold",
+                         absl::StrFormat("%.0f%%", 100 * f), b, {}));
+    }
+    md += Markdown("Table 3 — threshold (share of local minima accepted)",
+                   "Threshold", rows);
+  }
+  if (want("4")) {
+    std::vector<Row> rows;
+    for (const auto& [label, w] :
+         {std::pair{"1/6 s", 1.0 / 6}, std::pair{"1/3 s", 1.0 / 3},
+          std::pair{"2/3 s", 2.0 / 3}}) {
+      GraphBuildOptions b = SeedBuild();
+      b.window_s = w;
+      rows.push_back(
+          run("4", "walking", walks, "circle", circle, "window", label, b, {}));
+    }
+    md += Markdown("Table 4 — transition window", "Window", rows);
+  }
+  if (want("5")) {
+    std::vector<Row> rows;
+    for (double h : {1.0, 1.5, 2.0, 3.0, 4.0}) {
+      SearchOptions s;
+      s.horizon_s = h;
+      rows.push_back(run("5", "walking", walks, "circle", circle, "horizon",
+                         absl::StrFormat("%.1f s", h), SeedBuild(), s));
+    }
+    md += Markdown("Table 5 — search depth (horizon)", "Horizon", rows);
+  }
+  if (want("6")) {
+    std::vector<Row> rows;
+    for (double k : {0.2, 0.4, 0.5, 0.6, 0.8, 1.0}) {
+      SearchOptions s;
+      s.keep_ratio = k;
+      rows.push_back(run("6", "walking", walks, "circle", circle, "keep",
+                         absl::StrFormat("%.0f%%", 100 * k), SeedBuild(), s));
+    }
+    md += Markdown("Table 6 — keep ratio", "Keep ratio", rows);
+  }
+  if (want("7")) {
+    std::vector<Row> rows;
+    // The seed's resolutions are shares of 120 Hz window starts: 5% = every
+    // 20th frame.
+    for (double share : {0.05, 0.10, 0.20, 1.0}) {
+      GraphBuildOptions b = SeedBuild();
+      b.stride =
+          std::max(1, static_cast<int>(std::lround(a.fps / 120.0 / share)));
+      rows.push_back(run(
+          "7", "walking", walks, "circle", circle, "resolution",
+          absl::StrFormat("%.0f%% (stride %d)", 100 * share, b.stride), b, {}));
+    }
+    md += Markdown("Table 7 — distance-map resolution", "Resolution", rows);
+  }
+  std::string csv =
+      "table,graph,path,parameter,value,total_path_error_m2,path_error_per_"
+      "frame_m2,rms_m,"
+      "cross_track_rms_m,footslide_per_transition_frame_m,cpu_s,cpu_per_motion_"
+      "s,frames,"
+      "transitions_used,graph_transitions,halted,guard_fired\n";
+  for (const Row& r : all_rows) csv += Csv(r);
+  std::error_code ec;
+  std::filesystem::create_directories(a.out_dir, ec);
+  const std::string csv_path = a.out_dir + "/sweep.csv",
+                    md_path = a.out_dir + "/sweep.md";
+  for (const auto& [p, text] :
+       {std::pair{csv_path, csv}, std::pair{md_path, md}}) {
+    if (absl::Status s = WriteFileAtomically(p, text); !s.ok()) {
+      std::fprintf(stderr, "motiongraph sweep: %s\n", s.ToString().c_str());
+      return 1;
+    }
+  }
+  std::printf("%s", md.c_str());
+  std::fprintf(stderr, "sweep: wrote %s and %s (%d failed runs)\n",
+               csv_path.c_str(), md_path.c_str(), failures);
+  return failures == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+void RegisterSweep(CLI::App& app, Runner& run) {
+  auto args = std::make_shared<SweepArgs>();
+  CLI::App* cmd =
+      app.add_subcommand("sweep",
+                         "Run the seed report's experiments (Tables 1, 3-7) "
+                         "and write CSV + markdown");
+  cmd->add_option("--data", args->data,
+                  "Mocap directory (default $MOTIONGRAPH_DATA)");
+  cmd->add_option("--out-dir", args->out_dir, "Where sweep.csv and sweep.md go")
+      ->capture_default_str();
+  cmd->add_option("--fps", args->fps, "Graph frame rate")
+      ->capture_default_str();
+  cmd->add_option("--tables", args->tables, "Which tables, e.g. 1,5")
+      ->capture_default_str();
+  cmd->add_option("--walk-clips", args->walk_clips, "Glob of the walking clips")
+      ->capture_default_str();
+  cmd->callback([args, &run] { run = [args] { return RunSweep(*args); }; });
+}
+
+}  // namespace motiongraph::cli

@@ -45,7 +45,7 @@ TEST_F(GraphBuildTest, StructureIsKovarsAndFullyStronglyConnected) {
       const GraphTransition& t = g.transitions()[e.transition];
       EXPECT_EQ(to.frame, t.to_frame + g.window_frames());
       EXPECT_EQ(g.nodes()[e.from].frame, t.from_frame);
-      EXPECT_LE(t.rms_m, 0.05 + 1e-9);
+      EXPECT_LE(t.rms_m, GraphBuildOptions{}.max_rms_m + 1e-9);
     }
   }
   // After pruning: one strongly connected component, every node has a way out.
@@ -61,6 +61,8 @@ TEST_F(GraphBuildTest, StructureIsKovarsAndFullyStronglyConnected) {
 
 TEST_F(GraphBuildTest, ThresholdRulesAcceptWhatTheySay) {
   GraphBuildOptions o;
+  o.min_transition_spacing_s =
+      0;  // Exact counts: no suppression of nearby minima.
   o.accept = AcceptRule::kBestFraction;
   o.keep_fraction = 0.2;
   ASSERT_OK_AND_ASSIGN(BuiltGraph best, BuildMotionGraph(*sources_->db, {}, o));
@@ -80,6 +82,35 @@ TEST_F(GraphBuildTest, ThresholdRulesAcceptWhatTheySay) {
   EXPECT_STATUS(BuildMotionGraph(*sources_->db, {}, o),
                 absl::StatusCode::kFailedPrecondition,
                 "no transition accepted");
+}
+
+TEST_F(GraphBuildTest, TransitionSpacingKeepsTheBestOfNearbyMinima) {
+  GraphBuildOptions dense;
+  dense.min_transition_spacing_s = 0;
+  ASSERT_OK_AND_ASSIGN(BuiltGraph all,
+                       BuildMotionGraph(*sources_->db, {}, dense));
+  GraphBuildOptions sparse;
+  sparse.min_transition_spacing_s = 0.3;  // 9 frames at 30 Hz
+  ASSERT_OK_AND_ASSIGN(BuiltGraph kept,
+                       BuildMotionGraph(*sources_->db, {}, sparse));
+  EXPECT_LT(kept.report.accepted, all.report.accepted);
+  EXPECT_GT(kept.report.accepted, 0);
+  // No two kept transitions leave the same clip for the same clip within 9
+  // frames of each other at both ends.
+  const auto& t = kept.graph.transitions();
+  const ClipDatabase& db = *sources_->db;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    for (std::size_t j = i + 1; j < t.size(); ++j) {
+      if (db.ClipOf(t[i].from_frame) != db.ClipOf(t[j].from_frame) ||
+          db.ClipOf(t[i].to_frame) != db.ClipOf(t[j].to_frame)) {
+        continue;
+      }
+      EXPECT_FALSE(std::abs(t[i].from_frame - t[j].from_frame) < 9 &&
+                   std::abs(t[i].to_frame - t[j].to_frame) < 9)
+          << t[i].from_frame << "->" << t[i].to_frame << " vs "
+          << t[j].from_frame << "->" << t[j].to_frame;
+    }
+  }
 }
 
 TEST_F(GraphBuildTest, BuildingTwiceGivesByteIdenticalFiles) {

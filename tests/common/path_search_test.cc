@@ -202,10 +202,8 @@ TEST(PathSearchTest, RandomWalksAreContinuousAndReproducible) {
 TEST(PathSearchTest, FollowsACircleOnRealWalksContinuouslyAndHalts) {
   ASSERT_OK_AND_ASSIGN(GraphSources src,
                        testing::Subject16(testing::kWalkClips, 30.0));
-  GraphBuildOptions build;
-  build.max_rms_m = 0.08;
-  build.min_transition_spacing_s = 0.2;
-  ASSERT_OK_AND_ASSIGN(BuiltGraph built, BuildMotionGraph(*src.db, {}, build));
+  ASSERT_OK_AND_ASSIGN(BuiltGraph built,
+                       BuildMotionGraph(*src.db, {}, GraphBuildOptions{}));
   const EdgeTracks tracks = EdgeTracks::Build(built.graph);
   ASSERT_OK_AND_ASSIGN(Path path, Path::FromPolyline(CirclePath(1.41), 0.01));
   ASSERT_OK_AND_ASSIGN(SearchResult r,
