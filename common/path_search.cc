@@ -8,6 +8,8 @@
 #include <limits>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "common/scc.h"
 
 namespace motiongraph {
 namespace {
@@ -96,6 +98,14 @@ class HorizonSearch {
     return true;
   }
 
+  // Most arc length `frames` more frames can cover from `node` (exact up to
+  // the tracks' look-ahead, then bounded by the largest step).
+  double BestProgress(int frames, int node) const {
+    if (frames <= 0) return 0.0;
+    const int t = std::min(frames, t_.progress_frames);
+    return t_.max_progress(t, node) + (frames - t) * t_.max_step_m;
+  }
+
   State Next(const State& s, const Child& c) const {
     const GraphEdge& e = g_.edges()[c.edge];
     State n;
@@ -115,6 +125,10 @@ class HorizonSearch {
     const double bound =
         o_.exhaustive ? std::numeric_limits<double>::infinity() : best_;
     auto consider = [&](int edge, const State& from) {
+      // Stay in the locomotion core: never walk into a spot the character
+      // cannot keep moving from (see EdgeTracks::viable).
+      if (core_only_ && !t_.viable[g_.edges()[edge].to]) return;
+      if (!allowed_.empty() && !allowed_[edge]) return;
       Child c;
       if (Evaluate(edge, from, budget, bound, &c)) children_.push_back(c);
     };
@@ -183,10 +197,9 @@ class HorizonSearch {
         return;
       }
       const State next = Next(top.state, c);
-      // Infeasible: even at the graph's top speed it cannot make the required
-      // progress.
+      // Infeasible: no continuation from here can make the required progress.
       if (required_progress_ > 0 &&
-          next.arc + (n_ - next.frames - 1) * t_.max_step_m - start_arc_ <
+          next.arc + BestProgress(n_ - next.frames, next.node) - start_arc_ <
               required_progress_) {
         continue;
       }
@@ -202,8 +215,10 @@ class HorizonSearch {
 
   double best_ = 0;
   bool best_halted_ = false;
-  double required_progress_ =
-      0;  // metres of arc per horizon (0: no constraint)
+  double required_progress_ = 0;  // metres of arc per horizon (0: none)
+  bool core_only_ = false;        // only edges into viable nodes
+  std::vector<std::uint8_t>
+      allowed_;  // per edge, when labels restrict the walk
   double start_arc_ = 0;
   std::vector<std::pair<int, int>> best_edges_;  // (edge, frames)
   std::int64_t expansions_ = 0, start_expansions_ = 0;
@@ -220,6 +235,69 @@ class HorizonSearch {
   std::vector<Child> children_;
   std::vector<Level> levels_;
 };
+
+// Edges usable with `labels`: both clips of the edge labelled with one of them,
+// restricted to the largest strongly connected component (by clip frames) of
+// that subgraph.
+absl::StatusOr<std::vector<std::uint8_t>> LabelledEdges(
+    const MotionGraph& g, const std::vector<std::string>& labels) {
+  std::vector<std::uint8_t> label_ok(g.labels().size(), 0);
+  for (const std::string& want : labels) {
+    bool found = false;
+    for (std::size_t l = 0; l < g.labels().size(); ++l) {
+      if (g.labels()[l] == want) {
+        label_ok[l] = 1;
+        found = true;
+      }
+    }
+    if (!found) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("label '", want, "' is not in the graph (it has: ",
+                       absl::StrJoin(g.labels(), ", "), ")"));
+    }
+  }
+  const auto edges = g.edges();
+  auto clip_ok = [&](int clip) { return label_ok[g.clips()[clip].label] != 0; };
+  std::vector<std::pair<int, int>> pairs;
+  std::vector<int> ids;
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const GraphEdge& edge = edges[e];
+    bool ok = clip_ok(edge.clip);
+    if (edge.kind == EdgeKind::kTransition) {
+      ok = ok && clip_ok(g.nodes()[edge.from].clip);
+    }
+    if (ok) {
+      pairs.emplace_back(edge.from, edge.to);
+      ids.push_back(static_cast<int>(e));
+    }
+  }
+  const SccResult scc =
+      StronglyConnectedComponents(static_cast<int>(g.nodes().size()), pairs);
+  std::vector<std::int64_t> frames(scc.num_components, 0);
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    const GraphEdge& edge = edges[ids[i]];
+    if (edge.kind == EdgeKind::kSegment &&
+        scc.component[edge.from] == scc.component[edge.to]) {
+      frames[scc.component[edge.from]] += edge.num_frames;
+    }
+  }
+  int keep = -1;
+  for (int c = 0; c < scc.num_components; ++c) {
+    if (frames[c] > 0 && (keep < 0 || frames[c] > frames[keep])) keep = c;
+  }
+  std::vector<std::uint8_t> allowed(edges.size(), 0);
+  if (keep < 0) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("no cycle of motion uses only the labels ",
+                     absl::StrJoin(labels, ", ")));
+  }
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    const GraphEdge& edge = edges[ids[i]];
+    if (scc.component[edge.from] == keep && scc.component[edge.to] == keep)
+      allowed[ids[i]] = 1;
+  }
+  return allowed;
+}
 
 }  // namespace
 
@@ -275,8 +353,20 @@ absl::StatusOr<SearchResult> SearchPath(
   HorizonSearch hs(g, t, p, o, n);
   // First horizon: every edge may start the walk, placed at the path's start
   // and turned so the character's forward direction points along the path.
-  std::vector<int> roots(g.edges().size());
-  for (std::size_t e = 0; e < roots.size(); ++e) roots[e] = static_cast<int>(e);
+  std::vector<int> roots;
+  if (!o.labels.empty()) {
+    absl::StatusOr<std::vector<std::uint8_t>> allowed =
+        LabelledEdges(g, o.labels);
+    if (!allowed.ok()) return allowed.status();
+    hs.allowed_ = *std::move(allowed);
+    for (std::size_t e = 0; e < hs.allowed_.size(); ++e) {
+      if (hs.allowed_[e]) roots.push_back(static_cast<int>(e));
+    }
+  } else {
+    roots.resize(g.edges().size());
+    for (std::size_t e = 0; e < roots.size(); ++e)
+      roots[e] = static_cast<int>(e);
+  }
   State state;
   state.pose.position_m = p.start();
   state.pose.heading_rad = AngleOf(p.TangentAt(0)) - AngleOf(t.forward);
@@ -287,12 +377,14 @@ absl::StatusOr<SearchResult> SearchPath(
     start.frames = 0;
     start.error = 0;
     hs.required_progress_ = o.min_progress_m_s * n / fps;
+    hs.core_only_ = o.min_progress_m_s > 0 && t.any_viable;
     hs.Run(start, first ? &roots : nullptr,
            ThreadCpuSeconds() + o.max_cpu_s_per_horizon);
     if (hs.best_edges_.empty() && !hs.cancelled_ && hs.required_progress_ > 0) {
       // No walk can make the minimum progress from here: fall back to the plain
       // objective.
       hs.required_progress_ = 0;
+      hs.core_only_ = false;
       hs.ResetGuards();
       hs.Run(start, first ? &roots : nullptr,
              ThreadCpuSeconds() + o.max_cpu_s_per_horizon);

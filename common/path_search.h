@@ -23,6 +23,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -52,6 +53,12 @@ struct SearchOptions {
   bool exhaustive =
       false;  // No pruning at all (the reference for tests and benchmarks).
   const std::atomic<bool>* cancel = nullptr;  // Checked between expansions.
+  // Motion kinds to use (clip labels, e.g. {"walk", "run"}): the walk keeps to
+  // edges whose clips carry one of them — a transition needs both its clips —
+  // within the largest strongly connected part of that subgraph (Kovar's
+  // per-label pruning). Empty: the whole graph. InvalidArgument names a label
+  // the graph does not have.
+  std::vector<std::string> labels;
 };
 
 // One committed piece of the walk, in order.

@@ -127,7 +127,53 @@ EdgeTracks EdgeTracks::Build(const MotionGraph& g, double trajectory_s) {
     }
   }
   if (glm::length(sum) > 1e-9) t.forward = sum / glm::length(sum);
+  t.ComputeProgress(g, 0.8, 4.0);
   return t;
+}
+
+void EdgeTracks::ComputeProgress(const MotionGraph& g, double speed_m_s,
+                                 double lookahead_s) {
+  const auto edges = g.edges();
+  num_nodes = static_cast<int>(g.nodes().size());
+  progress_frames = std::max(
+      1, static_cast<int>(std::lround(lookahead_s * g.frame_rate_hz())));
+  viable_speed_m_s = speed_m_s;
+  const double need = speed_m_s * progress_frames / g.frame_rate_hz();
+  viable.assign(num_nodes, 1);
+  // Greatest fixpoint: drop nodes that cannot make the progress using viable
+  // nodes only, and recompute until nothing changes (a few rounds in practice).
+  for (int round = 0; round < 64; ++round) {
+    max_progress_m.assign(
+        static_cast<std::size_t>(progress_frames + 1) * num_nodes, 0.0f);
+    for (int tf = 1; tf <= progress_frames; ++tf) {
+      float* row = &max_progress_m[static_cast<std::size_t>(tf) * num_nodes];
+      for (std::size_t ei = 0; ei < edges.size(); ++ei) {
+        const GraphEdge& e = edges[ei];
+        if (!viable[e.to] && e.num_frames < tf)
+          continue;  // It would continue from a dead spot.
+        float gain;
+        if (tf <= e.num_frames) {
+          gain = arc[begin[ei] + tf - 1];
+        } else {
+          gain = end_arc[ei] +
+                 max_progress_m[static_cast<std::size_t>(tf - e.num_frames) *
+                                    num_nodes +
+                                e.to];
+        }
+        row[e.from] = std::max(row[e.from], gain);
+      }
+    }
+    bool changed = false;
+    for (int n = 0; n < num_nodes; ++n) {
+      if (viable[n] && max_progress(progress_frames, n) < need) {
+        viable[n] = 0;
+        changed = true;
+      }
+    }
+    if (!changed || speed_m_s <= 0) break;
+  }
+  any_viable = false;
+  for (std::uint8_t v : viable) any_viable |= v != 0;
 }
 
 void AppendPlacedEdge(const MotionGraph& g, const PlacedEdge& placed,

@@ -77,6 +77,29 @@ struct EdgeTracks {
   // 0 uses the raw root.
   static EdgeTracks Build(const MotionGraph& graph, double trajectory_s = 0.0);
   double trajectory_s = 0.0;
+
+  // Exact best progress: max_progress(t, node) is the most arc length a walk
+  // from `node` can cover over its next t frames (the arc of its t-th frame
+  // since its first), for t up to progress_frames. Computed by dynamic
+  // programming over edges, O(frames x edges).
+  int progress_frames = 0;
+  std::vector<float> max_progress_m;  // (progress_frames + 1) x nodes
+  float max_progress(int t, int node) const {
+    return max_progress_m[static_cast<std::size_t>(t) * num_nodes + node];
+  }
+  int num_nodes = 0;
+  // The locomotion core: nodes from which the character can keep moving at
+  // viable_speed_m_s on average forever (the largest set closed under "some
+  // walk within it covers viable_speed_m_s x progress_frames of arc in
+  // progress_frames frames"). Standing regions (stops, jump preparations) that
+  // can only be left slowly fall outside. Empty when no node qualifies.
+  double viable_speed_m_s = 0.0;
+  std::vector<std::uint8_t> viable;  // per node
+  bool any_viable = false;
+
+  // Recomputes max_progress and viable for a speed and a look-ahead (seconds).
+  void ComputeProgress(const MotionGraph& graph, double speed_m_s,
+                       double lookahead_s);
 };
 
 // The frames of a placed walk as a clip in the graph's skeleton: root positions

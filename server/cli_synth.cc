@@ -179,6 +179,9 @@ void RegisterSynth(CLI::App& app, Runner& run) {
   cmd->add_option("--graph", args->graph, "Graph file (.mgraph)")->required();
   AddPathOptions(cmd, args->path);
   AddSearchOptions(cmd, args->search);
+  cmd->add_option("--labels", args->search.labels,
+                  "Use only clips with these labels, e.g. walk,run")
+      ->delimiter(',');
   cmd->add_option("--trajectory", args->trajectory_s,
                   "Follow the root averaged over this window (s) instead of "
                   "the raw root")

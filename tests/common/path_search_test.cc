@@ -229,3 +229,41 @@ TEST(PathSearchTest, FollowsACircleOnRealWalksContinuouslyAndHalts) {
 
 }  // namespace
 }  // namespace motiongraph
+
+namespace motiongraph {
+namespace {
+
+TEST(PathSearchLabelsTest, LabelsKeepTheWalkToThoseClips) {
+  ASSERT_OK_AND_ASSIGN(
+      GraphSources src,
+      testing::Subject16("16_1[5-6],16_2[12],16_3[56],16_4[56]", 30.0));
+  std::vector<std::string> labels;
+  for (const Clip& c : src.db->clips()) {
+    labels.push_back(c.name == "16_35" || c.name == "16_36" ||
+                             c.name == "16_45" || c.name == "16_46"
+                         ? "run"
+                         : "walk");
+  }
+  ASSERT_OK_AND_ASSIGN(BuiltGraph built,
+                       BuildMotionGraph(*src.db, labels, GraphBuildOptions{}));
+  const MotionGraph& g = built.graph;
+  const EdgeTracks tracks = EdgeTracks::Build(g);
+  ASSERT_OK_AND_ASSIGN(Path path, Path::FromPolyline(LinePath(8.0), 0.01));
+  SearchOptions o;
+  o.labels = {"walk"};
+  ASSERT_OK_AND_ASSIGN(SearchResult r, SearchPath(g, tracks, path, o));
+  EXPECT_TRUE(r.halted);
+  for (const PlacedEdge& pe : r.walk.edges) {
+    const GraphEdge& e = g.edges()[pe.edge];
+    EXPECT_EQ(g.labels()[g.clips()[e.clip].label], "walk")
+        << g.clips()[e.clip].name;
+    EXPECT_EQ(g.labels()[g.clips()[g.nodes()[e.from].clip].label], "walk");
+  }
+  o.labels = {"swim"};
+  EXPECT_STATUS(SearchPath(g, tracks, path, o),
+                absl::StatusCode::kInvalidArgument,
+                "label 'swim' is not in the graph");
+}
+
+}  // namespace
+}  // namespace motiongraph
