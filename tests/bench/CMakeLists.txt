@@ -16,3 +16,22 @@ target_link_libraries(io_bench PRIVATE
 add_executable(graph_bench graph_bench.cc)
 target_link_libraries(graph_bench PRIVATE
   motiongraph_common motiongraph_warnings motiongraph_arch benchmark::benchmark)
+
+# server_load_bench: the real motiongraph-server over loopback (time to first
+# frame, totals, 32 concurrent streams, cancel latency, RSS), with in-process
+# SearchPath as the reference for what the server adds. Needs the server
+# tests' helpers, so only with MOTIONGRAPH_SERVER.
+if(TARGET motiongraph_server_test_support)
+  add_executable(server_load_bench server_load_bench.cc)
+  target_link_libraries(server_load_bench PRIVATE
+    motiongraph_server_test_support motiongraph_warnings)
+  target_compile_definitions(server_load_bench PRIVATE
+    MG_TEST_BUILD_DIR="${PROJECT_BINARY_DIR}/tests/server")
+endif()
+
+# search_bench: CPU per second of motion on real graphs at the seed's base parameters, and
+# branch and bound against exhaustive search over the same (short) horizons in one run.
+add_executable(search_bench search_bench.cc)
+target_compile_definitions(search_bench PRIVATE MOTIONGRAPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(search_bench PRIVATE
+  motiongraph_common motiongraph_warnings motiongraph_arch benchmark::benchmark)

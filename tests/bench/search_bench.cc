@@ -1,0 +1,141 @@
+// search_bench: path-following cost on real graphs (subject 16 at 30 Hz, our
+// default build).
+//
+// BM_Follow: CPU time per second of generated motion for the 1.41 m circle,
+// the 14.1 m line and a 3 m figure-eight, on the 24 walking clips and on all 58
+// clips restricted to walking (labels), at the seed's base search parameters
+// (horizon 2 s, keep 50%). BM_VersusExhaustive: branch and bound against
+// exhaustive search over the same horizon, in one run. Exhaustive search is
+// exponential in the horizon, so the comparison uses short horizons (0.3–0.5 s)
+// where it finishes; the ratio grows quickly with the horizon.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+
+#include "common/graph_build.h"
+#include "common/graph_sources.h"
+#include "common/mocap_loader.h"
+#include "common/path_io.h"
+#include "common/path_search.h"
+
+namespace motiongraph {
+namespace {
+
+struct Loaded {
+  MotionGraph graph;
+  EdgeTracks tracks;
+};
+
+const Loaded& Graph(
+    int which) {  // 0: 24 walking clips, 1: all 58 clips (labelled)
+  static std::map<int, std::unique_ptr<Loaded>> cache;
+  auto& slot = cache[which];
+  if (!slot) {
+    GraphSourceOptions o;
+    o.data_dir = MocapDataDirectory() + "/16";
+    o.fps = 30;
+    if (which == 0) o.clip_glob = "16_1[1-9],16_2[0-9],16_3[0-2],16_47,16_58";
+    if (which == 1)
+      o.labels_file = std::string(MOTIONGRAPH_SOURCE_DIR) +
+                      "/deploy/graphs/subject16.labels";
+    auto src = LoadGraphSources(o);
+    if (!src.ok()) {
+      std::fprintf(stderr, "search_bench: %s\n",
+                   src.status().ToString().c_str());
+      std::exit(1);
+    }
+    auto built =
+        BuildMotionGraph(*src->db, src->clip_labels, GraphBuildOptions{});
+    if (!built.ok()) {
+      std::fprintf(stderr, "search_bench: %s\n",
+                   built.status().ToString().c_str());
+      std::exit(1);
+    }
+    slot = std::make_unique<Loaded>(Loaded{std::move(built->graph), {}});
+    slot->tracks = EdgeTracks::Build(slot->graph);
+  }
+  return *slot;
+}
+
+std::vector<glm::dvec2> PathFor(int which) {
+  switch (which) {
+    case 0:
+      return CirclePath(1.41);
+    case 1:
+      return LinePath(14.1);
+    default:
+      return FigureEightPath(3.0);
+  }
+}
+
+void BM_Follow(benchmark::State& state) {
+  const Loaded& g = Graph(static_cast<int>(state.range(0)));
+  const Path path =
+      *Path::FromPolyline(PathFor(static_cast<int>(state.range(1))), 0.01);
+  SearchOptions o;
+  if (state.range(0) == 1) o.labels = {"walk"};
+  double cpu = 0, motion = 0, rms = 0;
+  for (auto _ : state) {
+    auto r = SearchPath(g.graph, g.tracks, path, o);
+    if (!r.ok()) {
+      state.SkipWithError(std::string(r.status().message()).c_str());
+      return;
+    }
+    cpu += r->cpu_s;
+    motion += r->num_frames / g.graph.frame_rate_hz();
+    rms = std::sqrt(r->total_error_m2 / r->num_frames);
+  }
+  state.counters["cpu_ms_per_motion_s"] = 1000 * cpu / motion;
+  state.counters["rms_m"] = rms;
+}
+BENCHMARK(BM_Follow)
+    ->ArgsProduct({{0, 1}, {0, 1, 2}})
+    ->ArgNames({"graph", "path"})
+    ->Unit(benchmark::kMillisecond);
+
+void BM_VersusExhaustive(benchmark::State& state) {
+  const Loaded& g = Graph(0);
+  const Path path = *Path::FromPolyline(CirclePath(1.41), 0.01);
+  SearchOptions o;
+  o.horizon_s = state.range(0) / 10.0;
+  o.max_motion_s = 4;
+  o.max_expansions_per_horizon = 1'000'000'000;
+  o.max_cpu_s_per_horizon = 600;
+  double bb = 0, ex = 0;
+  long long bb_exp = 0, ex_exp = 0;
+  bool same = true;
+  for (auto _ : state) {
+    auto a = SearchPath(g.graph, g.tracks, path, o);
+    SearchOptions e = o;
+    e.exhaustive = true;
+    auto b = SearchPath(g.graph, g.tracks, path, e);
+    if (!a.ok() || !b.ok()) {
+      state.SkipWithError("search failed");
+      return;
+    }
+    bb += a->cpu_s;
+    ex += b->cpu_s;
+    bb_exp += a->expansions;
+    ex_exp += b->expansions;
+    same = same && a->total_error_m2 == b->total_error_m2;
+  }
+  state.counters["exhaustive_over_bb_time"] = ex / bb;
+  state.counters["exhaustive_over_bb_expansions"] = double(ex_exp) / bb_exp;
+  state.counters["same_optimum"] = same ? 1 : 0;
+}
+BENCHMARK(BM_VersusExhaustive)
+    ->Arg(3)
+    ->Arg(4)
+    ->Arg(5)
+    ->ArgName("horizon_ds")
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+
+}  // namespace
+}  // namespace motiongraph
+
+BENCHMARK_MAIN();
