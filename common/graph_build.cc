@@ -317,36 +317,81 @@ absl::StatusOr<BuiltGraph> BuildMotionGraph(
   rep.nodes_before = static_cast<int>(nodes.size());
   rep.edges_before = static_cast<int>(edges.size());
 
-  // 7. Strongly connected components; keep the one with the most clip frames.
-  std::vector<std::pair<int, int>> pairs;
-  pairs.reserve(edges.size());
-  for (const GraphEdge& e : edges) pairs.emplace_back(e.from, e.to);
-  const SccResult scc =
-      StronglyConnectedComponents(static_cast<int>(nodes.size()), pairs);
-  rep.components = scc.num_components;
-  std::vector<std::int64_t> comp_frames(scc.num_components, 0);
-  for (const GraphEdge& e : edges) {
-    if (e.kind == EdgeKind::kSegment &&
-        scc.component[e.from] == scc.component[e.to]) {
-      comp_frames[scc.component[e.from]] += e.num_frames;
+  // 7. Pruning (Kovar §3.4). Without labels: keep the strongly connected
+  // component with the most clip frames. With labels: for each label, the
+  // largest component of the subgraph whose edges stay within clips of that
+  // label (a transition needs both its clips), and keep the union with every
+  // edge between kept nodes — each kept node has a way on inside its label's
+  // component, so the union has no dead ends, and walks can change kind where
+  // the data allows it.
+  auto largest_component = [&](const std::vector<char>& use_edge,
+                               SccResult* out) {
+    std::vector<std::pair<int, int>> pairs;
+    std::vector<int> ids;
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      if (!use_edge[i]) continue;
+      pairs.emplace_back(edges[i].from, edges[i].to);
+      ids.push_back(static_cast<int>(i));
     }
+    *out = StronglyConnectedComponents(static_cast<int>(nodes.size()), pairs);
+    std::vector<std::int64_t> frames(out->num_components, 0);
+    for (int i : ids) {
+      const GraphEdge& e = edges[i];
+      if (e.kind == EdgeKind::kSegment &&
+          out->component[e.from] == out->component[e.to]) {
+        frames[out->component[e.from]] += e.num_frames;
+      }
+    }
+    int best = -1;
+    for (int c = 0; c < out->num_components; ++c) {
+      if (frames[c] > 0 && (best < 0 || frames[c] > frames[best])) best = c;
+    }
+    return best;
+  };
+  std::vector<char> keep_node(nodes.size(), 0);
+  SccResult scc;
+  const int keep = largest_component(std::vector<char>(edges.size(), 1), &scc);
+  rep.components = scc.num_components;
+  std::vector<std::string> label_sets;
+  for (const std::string& l : clip_labels) {
+    if (std::find(label_sets.begin(), label_sets.end(), l) == label_sets.end())
+      label_sets.push_back(l);
   }
-  int keep = 0;
-  for (int c = 1; c < scc.num_components; ++c) {
-    if (comp_frames[c] > comp_frames[keep]) keep = c;
+  if (label_sets.size() > 1) {
+    for (const std::string& label : label_sets) {
+      std::vector<char> use(edges.size(), 0);
+      for (std::size_t i = 0; i < edges.size(); ++i) {
+        const GraphEdge& e = edges[i];
+        use[i] = clip_labels[e.clip] == label &&
+                 clip_labels[nodes[e.from].clip] == label;
+      }
+      SccResult sub;
+      const int c = largest_component(use, &sub);
+      if (c < 0) {
+        rep.warnings.push_back(
+            absl::StrCat("label '", label,
+                         "' has no cycle of its own: its clips are dropped"));
+        continue;
+      }
+      for (std::size_t n = 0; n < nodes.size(); ++n)
+        keep_node[n] |= sub.component[n] == c;
+    }
+  } else if (keep >= 0) {
+    for (std::size_t n = 0; n < nodes.size(); ++n)
+      keep_node[n] = scc.component[n] == keep;
   }
   for (std::size_t n = 0; n < nodes.size(); ++n) {
     const int c = scc.component[n];
     if (!scc.cyclic[c]) {
       ++rep.dead_end_nodes;
-    } else if (c != keep) {
+    } else if (!keep_node[n]) {
       ++rep.sink_nodes;
     }
   }
   std::vector<int> node_map(nodes.size(), -1);
   std::vector<GraphNode> kept_nodes;
   for (std::size_t n = 0; n < nodes.size(); ++n) {
-    if (!o.prune || scc.component[n] == keep) {
+    if (!o.prune || keep_node[n]) {
       node_map[n] = static_cast<int>(kept_nodes.size());
       kept_nodes.push_back(nodes[n]);
     }

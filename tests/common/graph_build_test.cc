@@ -2,6 +2,8 @@
 // determinism.
 #include "common/graph_build.h"
 
+#include <map>
+
 #include "common/graph_file.h"
 #include "common/scc.h"
 #include "tests/util/mocap_fixtures.h"
@@ -147,6 +149,42 @@ TEST_F(GraphBuildTest, BadOptions) {
   o.joint_weights = {1, 2};
   EXPECT_STATUS(BuildMotionGraph(*sources_->db, {}, o),
                 absl::StatusCode::kInvalidArgument, "joint weights");
+}
+
+TEST(GraphBuildLabelsTest, PerLabelPruningKeepsEveryKindWithoutDeadEnds) {
+  // Walks and runs rarely blend into each other: a single largest component
+  // would drop one kind entirely; per-label pruning keeps both.
+  ASSERT_OK_AND_ASSIGN(
+      GraphSources src,
+      testing::Subject16(
+          "16_1[5-6],16_2[1-2],16_3[1-2],16_3[5-6],16_4[5-6],16_5[5-6]", 30.0));
+  std::vector<std::string> labels;
+  for (const Clip& c : src.db->clips()) {
+    const int trial = std::stoi(c.name.substr(3));
+    labels.push_back(trial >= 35 ? "run" : "walk");
+  }
+  ASSERT_OK_AND_ASSIGN(BuiltGraph b,
+                       BuildMotionGraph(*src.db, labels, GraphBuildOptions{}));
+  const MotionGraph& g = b.graph;
+  std::map<std::string, int> frames_by_label;
+  for (const GraphEdge& e : g.edges()) {
+    if (e.kind == EdgeKind::kSegment)
+      frames_by_label[g.labels()[g.clips()[e.clip].label]] += e.num_frames;
+  }
+  EXPECT_GT(frames_by_label["walk"], 100);
+  EXPECT_GT(frames_by_label["run"], 20);
+  // One largest component for everything keeps fewer run frames, if any.
+  ASSERT_OK_AND_ASSIGN(BuiltGraph single,
+                       BuildMotionGraph(*src.db, {}, GraphBuildOptions{}));
+  int run_frames_single = 0;
+  for (const GraphEdge& e : single.graph.edges()) {
+    const int trial = std::stoi(single.graph.clips()[e.clip].name.substr(3));
+    if (e.kind == EdgeKind::kSegment && trial >= 35)
+      run_frames_single += e.num_frames;
+  }
+  EXPECT_LT(run_frames_single, frames_by_label["run"]);
+  for (std::size_t n = 0; n < g.nodes().size(); ++n)
+    EXPECT_FALSE(g.out_edges(n).empty()) << n;
 }
 
 TEST(JointWeightsTest, ParsesNamesAndDefault) {
