@@ -27,6 +27,9 @@ struct State {
   double arc = 0;    // root arc length at the next frame
   int frames = 0;    // frames used in this horizon
   double error = 0;  // accumulated error in this horizon
+  // cos and sin of pose.heading_rad, carried along so the search loop needs no
+  // trigonometry (headings advance by angle addition).
+  double cos_h = 1, sin_h = 0;
 };
 
 struct Child {
@@ -59,7 +62,14 @@ class HorizonSearch {
         n_(horizon),
         halt_arc_(o.halt_min_fraction * p.length_m()),
         halt_r2_(o.halt_radius_m * o.halt_radius_m),
-        end_(p.end()) {}
+        end_(p.end()) {
+    cos_dh_.reserve(g.edges().size());
+    sin_dh_.reserve(g.edges().size());
+    for (const GraphEdge& e : g.edges()) {
+      cos_dh_.push_back(std::cos(e.dheading_rad));
+      sin_dh_.push_back(std::sin(e.dheading_rad));
+    }
+  }
 
   // Evaluates `edge` placed at `s` (at most `budget` frames). Stops early,
   // returning false, once the state's error plus the edge's reaches `bound`.
@@ -68,8 +78,7 @@ class HorizonSearch {
     const GraphEdge& e = g_.edges()[edge];
     const int begin = t_.begin[edge];
     const int frames = std::min(e.num_frames, budget);
-    const double c = std::cos(s.pose.heading_rad),
-                 sn = std::sin(s.pose.heading_rad);
+    const double c = s.cos_h, sn = s.sin_h;
     const double px = s.pose.position_m.x, pz = s.pose.position_m.y;
     double err = 0;
     for (int i = 0; i < frames; ++i) {
@@ -110,7 +119,16 @@ class HorizonSearch {
     const GraphEdge& e = g_.edges()[c.edge];
     State n;
     n.node = e.to;
-    n.pose = Advance(e, s.pose);
+    // Advance(e, s.pose) without trigonometry: rotate the edge's displacement
+    // by the heading and add the heading change by angle addition.
+    const double dx = e.dx_m, dz = e.dz_m;
+    n.pose.position_m =
+        s.pose.position_m +
+        glm::dvec2(dx * s.cos_h + dz * s.sin_h, -dx * s.sin_h + dz * s.cos_h);
+    n.pose.heading_rad = s.pose.heading_rad + e.dheading_rad;
+    const double cd = cos_dh_[c.edge], sd = sin_dh_[c.edge];
+    n.cos_h = s.cos_h * cd - s.sin_h * sd;
+    n.sin_h = s.sin_h * cd + s.cos_h * sd;
     n.arc = s.arc + t_.end_arc[c.edge];
     n.frames = s.frames + c.frames;
     n.error = s.error + c.error;
@@ -145,16 +163,72 @@ class HorizonSearch {
 
   // Runs the search from `start`. `roots` (first horizon only) lists candidate
   // first edges, all placed at the start pose.
+  // Primes the incumbent with a complete walk: `seed` (edges the previous
+  // horizon planned beyond what it committed), extended greedily by the child
+  // with the lowest mean error until the horizon is full or the walk halts.
+  // Any complete feasible walk is a valid upper bound, so the search stays
+  // exact; a good one lets it cut from the first step.
+  void Prime(const State& start, const std::vector<int>& seed) {
+    State s = start;
+    std::vector<std::pair<int, int>> walk;
+    const double inf = std::numeric_limits<double>::infinity();
+    auto allowed = [&](int edge) {
+      return (!core_only_ || t_.viable[g_.edges()[edge].to]) &&
+             (allowed_.empty() || allowed_[edge]);
+    };
+    std::size_t next_seed = 0;
+    while (true) {
+      Child best{-1, 0, inf, false, inf, 0};
+      if (next_seed < seed.size()) {
+        const int e = seed[next_seed++];
+        if ((s.node >= 0 && g_.edges()[e].from != s.node) || !allowed(e) ||
+            !Evaluate(e, s, n_ - s.frames, inf, &best)) {
+          return;  // The seed does not fit (should not happen): no priming.
+        }
+      } else {
+        for (int e : g_.out_edges(s.node)) {
+          Child c;
+          if (allowed(e) && Evaluate(e, s, n_ - s.frames, inf, &c) &&
+              c.order < best.order)
+            best = c;
+        }
+        if (best.edge < 0) return;
+      }
+      walk.emplace_back(best.edge, best.frames);
+      if (best.halted || s.frames + best.frames >= n_) {
+        const double err = s.error + best.error;
+        const bool progressed =
+            best.halted || best.last_arc - start.arc >= required_progress_;
+        if (progressed && err < best_) {
+          best_ = err;
+          best_edges_ = walk;
+          best_halted_ = best.halted;
+        }
+        return;
+      }
+      s = Next(s, best);
+    }
+  }
+
   void Run(const State& start, const std::vector<int>* roots,
-           double cpu_deadline) {
+           double cpu_deadline, const std::vector<int>& seed = {}) {
     best_ = std::numeric_limits<double>::infinity();
     best_edges_.clear();
     start_arc_ = start.arc;
+    if (!o_.exhaustive && roots == nullptr) Prime(start, seed);
     children_.clear();
     levels_.clear();
     levels_.push_back(Level{start, 0, 0, 0, -1, 0});
     Expand(start, roots);
     levels_.back().child_end = children_.size();
+    if (!o_.exhaustive && roots != nullptr) {
+      // First horizon: prime from the most promising start edges.
+      const std::size_t count = std::min<std::size_t>(4, children_.size());
+      std::vector<int> firsts;
+      for (std::size_t i = 0; i < count; ++i)
+        firsts.push_back(children_[i].edge);
+      for (int e : firsts) Prime(start, {e});
+    }
     while (!levels_.empty()) {
       Level& top = levels_.back();
       if (top.next == top.child_end) {
@@ -234,6 +308,7 @@ class HorizonSearch {
   const glm::dvec2 end_;
   std::vector<Child> children_;
   std::vector<Level> levels_;
+  std::vector<double> cos_dh_, sin_dh_;  // per edge: cos/sin of dheading
 };
 
 // Edges usable with `labels`: both clips of the edge labelled with one of them,
@@ -351,7 +426,7 @@ absl::StatusOr<SearchResult> SearchPath(
   const int max_frames = static_cast<int>(std::ceil(max_motion_s * fps));
   SearchResult result;
   HorizonSearch hs(g, t, p, o, n);
-  // First horizon: every edge may start the walk, placed at the path's start
+  // First horizon: any clip segment may start the walk, placed at the path's start
   // and turned so the character's forward direction points along the path.
   std::vector<int> roots;
   if (!o.labels.empty()) {
@@ -359,27 +434,30 @@ absl::StatusOr<SearchResult> SearchPath(
         LabelledEdges(g, o.labels);
     if (!allowed.ok()) return allowed.status();
     hs.allowed_ = *std::move(allowed);
-    for (std::size_t e = 0; e < hs.allowed_.size(); ++e) {
-      if (hs.allowed_[e]) roots.push_back(static_cast<int>(e));
+  }
+  // The walk starts on a clip segment (not inside a blend), at any node.
+  for (std::size_t e = 0; e < g.edges().size(); ++e) {
+    if (g.edges()[e].kind == EdgeKind::kSegment &&
+        (hs.allowed_.empty() || hs.allowed_[e])) {
+      roots.push_back(static_cast<int>(e));
     }
-  } else {
-    roots.resize(g.edges().size());
-    for (std::size_t e = 0; e < roots.size(); ++e)
-      roots[e] = static_cast<int>(e);
   }
   State state;
   state.pose.position_m = p.start();
   state.pose.heading_rad = AngleOf(p.TangentAt(0)) - AngleOf(t.forward);
   bool first = true;
+  std::vector<int> planned;  // edges the last horizon planned after its commit
   while (true) {
     hs.ResetGuards();
     State start = state;
     start.frames = 0;
+    start.cos_h = std::cos(start.pose.heading_rad);
+    start.sin_h = std::sin(start.pose.heading_rad);
     start.error = 0;
     hs.required_progress_ = o.min_progress_m_s * n / fps;
     hs.core_only_ = o.min_progress_m_s > 0 && t.any_viable;
     hs.Run(start, first ? &roots : nullptr,
-           ThreadCpuSeconds() + o.max_cpu_s_per_horizon);
+           ThreadCpuSeconds() + o.max_cpu_s_per_horizon, planned);
     if (hs.best_edges_.empty() && !hs.cancelled_ && hs.required_progress_ > 0) {
       // No walk can make the minimum progress from here: fall back to the plain
       // objective.
@@ -401,6 +479,7 @@ absl::StatusOr<SearchResult> SearchPath(
       return absl::InternalError("horizon search found no walk");
     // Commit whole edges up to keep frames (at least one); a halting edge ends
     // the walk.
+    planned.clear();
     SearchChunk chunk;
     chunk.first_frame = result.num_frames;
     chunk.path_length_m = p.length_m();
@@ -430,7 +509,14 @@ absl::StatusOr<SearchResult> SearchPath(
         halted = true;
         break;
       }
-      if (chunk.num_frames >= keep) break;
+      if (chunk.num_frames >= keep) {
+        // What the horizon planned beyond the commit seeds the next one.
+        planned.clear();
+        for (std::size_t j = i + 1; j < hs.best_edges_.size(); ++j) {
+          planned.push_back(hs.best_edges_[j].first);
+        }
+        break;
+      }
     }
     chunk.arc_m = state.arc;
     result.num_frames += chunk.num_frames;
