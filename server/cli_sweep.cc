@@ -33,6 +33,8 @@ struct SweepArgs {
   std::string all_clips = "16_*";
   std::string walk_clips = "16_1[1-9],16_2[0-9],16_3[0-2],16_47,16_58";
   std::string tables = "1,3,4,5,6,7";
+  std::string
+      labels_file;  // clip labels; with it, all-clips searches keep to walking
 };
 
 struct Row {
@@ -63,6 +65,7 @@ class Sweep {
     o.data_dir = a_.data + "/16";
     o.clip_glob = glob;
     o.fps = a_.fps;
+    o.labels_file = a_.labels_file;
     auto s = LoadGraphSources(o);
     if (!s.ok()) return s.status();
     auto ptr = std::make_unique<GraphSources>(*std::move(s));
@@ -82,7 +85,7 @@ class Sweep {
         absl::StrCat(glob, "|", DescribeBuild({}, build), build.window_s);
     auto it = graphs_.find(key);
     if (it == graphs_.end()) {
-      auto built = BuildMotionGraph(*(*src)->db, {}, build);
+      auto built = BuildMotionGraph(*(*src)->db, (*src)->clip_labels, build);
       if (!built.ok()) return built.status();
       auto entry =
           std::make_unique<Entry>(Entry{std::move(built->graph), {}, {}});
@@ -199,8 +202,11 @@ int RunSweep(SweepArgs a) {
            {std::pair{"circle r=1.41 m", circle},
             std::pair{"line 14.1 m", LinePath(14.1)},
             std::pair{"figure-eight 3 m lobes", FigureEightPath(3.0)}}) {
+        SearchOptions search;
+        if (!a.labels_file.empty() && glob == a.all_clips)
+          search.labels = {"walk"};
         rows.push_back(run("1", graph, glob, name, pts, "path", name,
-                           GraphBuildOptions{}, {}));
+                           GraphBuildOptions{}, search));
       }
       md +=
           Markdown(absl::StrCat("Table 1 — paths, ", graph, " (our defaults)"),
@@ -307,6 +313,10 @@ void RegisterSweep(CLI::App& app, Runner& run) {
       ->capture_default_str();
   cmd->add_option("--walk-clips", args->walk_clips, "Glob of the walking clips")
       ->capture_default_str();
+  cmd->add_option(
+      "--labels", args->labels_file,
+      "Clip labels (deploy/graphs/subject16.labels): graphs are pruned per "
+      "label and all-clips searches keep to 'walk'");
   cmd->callback([args, &run] { run = [args] { return RunSweep(*args); }; });
 }
 
