@@ -5,6 +5,8 @@
 
 #include <random>
 
+#include "common/bvh_reader.h"
+#include "common/bvh_writer.h"
 #include "common/kinematics.h"
 #include "common/path_io.h"
 #include "tests/util/mocap_fixtures.h"
@@ -225,6 +227,30 @@ TEST(PathSearchTest, FollowsACircleOnRealWalksContinuouslyAndHalts) {
   const Clip motion = WalkToClip(built.graph, r.walk);
   const glm::vec3 last = motion.root_positions.back();
   EXPECT_LT(glm::length(glm::dvec2(last.x, last.z) - path.end()), 0.3 + 1e-6);
+  // The exported BVH loads back through our reader with the same joint
+  // positions.
+  ASSERT_OK_AND_ASSIGN(std::string bvh,
+                       WriteBvh(built.graph.skeleton(), motion));
+  ASSERT_OK_AND_ASSIGN(BvhData back, ParseBvh("synth.bvh", bvh));
+  const Skeleton& sk = built.graph.skeleton();
+  std::vector<glm::vec3> pa(static_cast<std::size_t>(motion.num_frames()) *
+                            sk.num_joints());
+  std::vector<glm::vec3> pb(static_cast<std::size_t>(back.clip.num_frames()) *
+                            back.skeleton.num_joints());
+  ForwardKinematicsClip(sk, motion, pa);
+  ForwardKinematicsClip(back.skeleton, back.clip, pb);
+  ASSERT_EQ(back.clip.num_frames(), motion.num_frames());
+  double worst = 0;
+  for (int j = 0; j < sk.num_joints(); ++j) {
+    const int jb = back.skeleton.FindJoint(sk.names()[j]);
+    ASSERT_GE(jb, 0) << sk.names()[j];
+    for (int f = 0; f < motion.num_frames(); ++f) {
+      worst = std::max<double>(
+          worst, glm::length(pa[f * sk.num_joints() + j] -
+                             pb[f * back.skeleton.num_joints() + jb]));
+    }
+  }
+  EXPECT_LT(worst, 1e-4);
 }
 
 }  // namespace
