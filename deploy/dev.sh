@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Developer entry point: the README's two commands.
 #
-#   deploy/dev.sh serve   install dependencies, build, run the main job
+#   deploy/dev.sh serve   install dependencies, build, run the gRPC server (127.0.0.1:50051)
 #   deploy/dev.sh test    install dependencies, build everything, run the whole test suite
 #   deploy/dev.sh build   install dependencies and build only
 #
@@ -26,7 +26,10 @@ shift || true
 case "$cmd" in
   serve)
     configure_and_build
-    exec "$build/server/motiongraph" inspect "$MOTIONGRAPH_DATA" "$@"
+    # The gRPC server with its defaults: 127.0.0.1:50051, the walk-run graph built from
+    # $MOTIONGRAPH_DATA on first start and cached (~/.cache/motiongraph). Extra arguments go to
+    # the server (motiongraph-server --help). Ctrl-C drains and exits 0.
+    exec "$build/server/motiongraph-server" "$@"
     ;;
   test)
     configure_and_build

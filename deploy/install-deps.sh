@@ -33,7 +33,26 @@ if [ "$server_only" = 0 ]; then
     clang-14 libclang-rt-14-dev
     # Manifest checks.
     yamllint
+    # Server integration tests: a self-signed TLS certificate at test time.
+    openssl
+    # Container image, compose and Kubernetes checks (tests/deploy, deploy/container): rootful
+    # podman with runc and netavark (which calls iptables), buildah, debootstrap for the base
+    # image, podman-compose (needs python3-yaml, which check_compose.py uses too), nginx-light
+    # for the proxy and `nginx -t`.
+    podman buildah runc iptables netavark aardvark-dns podman-compose python3-yaml
+    debootstrap nginx-light
   )
+  # node runs the Kubernetes schema check (tests/deploy/validate_k8s.js); like npm below, only
+  # when none is on PATH (NodeSource's nodejs is also called nodejs and would be kept anyway).
+  if ! command -v node > /dev/null 2>&1; then
+    packages+=(nodejs)
+  fi
+  # npm for `npm install @bufbuild/buf` (the buf curl test) and the manifest check's
+  # kubernetes-models. Only when no npm is on PATH: a nodejs from elsewhere (e.g. NodeSource)
+  # already ships npm and conflicts with Debian's npm package.
+  if ! command -v npm > /dev/null 2>&1; then
+    packages+=(npm)
+  fi
 fi
 
 missing=()

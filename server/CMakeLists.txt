@@ -12,3 +12,70 @@ target_link_libraries(motiongraph PRIVATE motiongraph_common motiongraph_warning
 )
 find_package(CLI11 CONFIG REQUIRED)
 target_link_libraries(motiongraph PRIVATE CLI11::CLI11)
+
+# motiongraph_server: the gRPC adapter (service, streaming handlers, worker
+# pool, graph registry, Server lifecycle); motiongraph-server: its main.
+find_package(gRPC CONFIG REQUIRED)
+add_library(motiongraph_server STATIC
+  auth.cc
+  frame_encoder.cc
+  graph_loader.cc
+  graph_lookup.cc
+  graph_registry.cc
+  limits.cc
+  log.cc
+  proto_convert.cc
+  random_walk_handler.cc
+  request_validation.cc
+  server.cc
+  server_stats.cc
+  service_impl.cc
+  status_convert.cc
+  stream_pump.cc
+  stream_queue.cc
+  synthesize_handler.cc
+  termination_signals.cc
+  worker_pool.cc
+)
+target_link_libraries(motiongraph_server
+  PUBLIC motiongraph_common motiongraph_proto gRPC::grpc++ gRPC::grpc++_reflection
+    absl::time
+  PRIVATE motiongraph_warnings)
+
+add_executable(motiongraph-server main.cc)
+target_link_libraries(motiongraph-server PRIVATE
+  motiongraph_server motiongraph_warnings CLI11::CLI11)
+
+# Python stubs for client/python/motiongraph_client.py and the tests that run
+# it: motiongraph.v1 and grpc.health.v1, generated into the build tree.
+find_program(MG_GRPC_PYTHON_PLUGIN grpc_python_plugin)
+if(MG_GRPC_PYTHON_PLUGIN)
+  set(MG_PY_OUT ${CMAKE_BINARY_DIR}/client/python/gen)
+  set(MG_PY_PROTO ${PROJECT_SOURCE_DIR}/proto/motiongraph/v1/motiongraph.proto)
+  set(MG_HEALTH_PROTO_ROOT /usr/share/grpc-proto/grpc)
+  set(MG_PY_STUBS
+    ${MG_PY_OUT}/motiongraph/v1/motiongraph_pb2.py
+    ${MG_PY_OUT}/motiongraph/v1/motiongraph_pb2_grpc.py
+    ${MG_PY_OUT}/health/v1/health_pb2.py
+    ${MG_PY_OUT}/health/v1/health_pb2_grpc.py)
+  add_custom_command(
+    OUTPUT ${MG_PY_STUBS}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${MG_PY_OUT}
+    COMMAND protobuf::protoc -I ${PROJECT_SOURCE_DIR}/proto
+      --python_out=${MG_PY_OUT} --grpc_out=${MG_PY_OUT}
+      --plugin=protoc-gen-grpc=${MG_GRPC_PYTHON_PLUGIN}
+      motiongraph/v1/motiongraph.proto
+    # -I .../grpc (not .../grpc-proto) so the package is "health", not a
+    # "grpc" package shadowing grpcio.
+    COMMAND protobuf::protoc -I ${MG_HEALTH_PROTO_ROOT}
+      --python_out=${MG_PY_OUT} --grpc_out=${MG_PY_OUT}
+      --plugin=protoc-gen-grpc=${MG_GRPC_PYTHON_PLUGIN}
+      health/v1/health.proto
+    DEPENDS ${MG_PY_PROTO} ${MG_HEALTH_PROTO_ROOT}/health/v1/health.proto
+    COMMENT "Generating Python stubs for motiongraph.v1 and grpc.health.v1"
+    VERBATIM)
+  add_custom_target(motiongraph_python_stubs ALL DEPENDS ${MG_PY_STUBS})
+else()
+  message(WARNING "grpc_python_plugin not found (protobuf-compiler-grpc): "
+                  "no Python stubs; the Python client will generate its own")
+endif()

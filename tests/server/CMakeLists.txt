@@ -1,1 +1,72 @@
-# Server tests (being written).
+# Tests of the server: server_test (the motiongraph_server library in
+# process) and server_integration_test (the real motiongraph-server process on
+# an ephemeral loopback port, driven by C++, Python and buf clients).
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+
+# C++ stubs of grpc.health.v1 for the health checks (Debian ships only the
+# .proto, in grpc-proto).
+set(MG_HEALTH_ROOT /usr/share/grpc-proto/grpc)
+set(MG_HEALTH_OUT ${CMAKE_CURRENT_BINARY_DIR}/gen)
+set(MG_HEALTH_GEN
+  ${MG_HEALTH_OUT}/health/v1/health.pb.cc
+  ${MG_HEALTH_OUT}/health/v1/health.pb.h
+  ${MG_HEALTH_OUT}/health/v1/health.grpc.pb.cc
+  ${MG_HEALTH_OUT}/health/v1/health.grpc.pb.h)
+file(MAKE_DIRECTORY ${MG_HEALTH_OUT})
+add_custom_command(
+  OUTPUT ${MG_HEALTH_GEN}
+  COMMAND protobuf::protoc -I ${MG_HEALTH_ROOT}
+    --cpp_out=${MG_HEALTH_OUT} --grpc_out=${MG_HEALTH_OUT}
+    --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
+    health/v1/health.proto
+  DEPENDS ${MG_HEALTH_ROOT}/health/v1/health.proto
+  COMMENT "Generating C++ stubs for grpc.health.v1"
+  VERBATIM)
+add_library(motiongraph_health_proto STATIC ${MG_HEALTH_GEN})
+target_include_directories(motiongraph_health_proto PUBLIC ${MG_HEALTH_OUT})
+target_link_libraries(motiongraph_health_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+
+add_executable(server_test
+  server_unit_test.cc
+  request_validation_test.cc
+)
+target_link_libraries(server_test PRIVATE
+  motiongraph_server motiongraph_test_util motiongraph_warnings GTest::gtest_main)
+gtest_discover_tests(server_test
+  PROPERTIES ENVIRONMENT "MOTIONGRAPH_DATA=${MOTIONGRAPH_DATA}"
+  DISCOVERY_TIMEOUT 60)
+
+# Helpers to run and drive a real server process (also used by
+# tests/bench/server_load_bench).
+add_library(motiongraph_server_test_support STATIC server_process.cc test_client.cc)
+target_link_libraries(motiongraph_server_test_support PUBLIC
+  motiongraph_proto motiongraph_health_proto motiongraph_test_util
+  PRIVATE motiongraph_warnings)
+add_dependencies(motiongraph_server_test_support motiongraph-server)
+target_compile_definitions(motiongraph_server_test_support PRIVATE
+  MG_SERVER_BINARY="$<TARGET_FILE:motiongraph-server>"
+  MG_TEST_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+
+add_executable(server_integration_test
+  bad_request_test.cc
+  cancel_test.cc
+  lifecycle_test.cc
+  scripted_client_test.cc
+  security_test.cc
+  synthesis_test.cc
+)
+target_link_libraries(server_integration_test PRIVATE
+  motiongraph_server_test_support motiongraph_warnings GTest::gtest_main)
+if(TARGET motiongraph_python_stubs)
+  add_dependencies(server_integration_test motiongraph_python_stubs)
+endif()
+target_compile_definitions(server_integration_test PRIVATE
+  MG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MG_PYTHON_STUBS="${CMAKE_BINARY_DIR}/client/python/gen"
+  MG_TEST_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+# Each test starts its own server; the shared graph cache under the build dir
+# makes every start after the first a cache hit.
+gtest_discover_tests(server_integration_test
+  PROPERTIES ENVIRONMENT "MOTIONGRAPH_DATA=${MOTIONGRAPH_DATA}" TIMEOUT 120
+  DISCOVERY_TIMEOUT 60)

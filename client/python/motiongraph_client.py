@@ -1,0 +1,373 @@
+#!/usr/bin/python3
+"""Example client of the motiongraph gRPC server (package motiongraph.v1).
+
+Runs with Debian's python3-grpcio and python3-protobuf (use /usr/bin/python3):
+
+  /usr/bin/python3 client/python/motiongraph_client.py --server 127.0.0.1:50051 list
+  /usr/bin/python3 client/python/motiongraph_client.py --server 127.0.0.1:50051 \\
+      circle --radius 1.41 --out circle.bvh
+
+Verbs: list, skeleton, circle, random, stats, health. A synthesis is written as
+BVH (centimetres, channels Zrotation Xrotation Yrotation = Rz*Rx*Ry, as the C++
+BVH reader and writer use), or JSON when the output ends in .json.
+
+Generated stubs (motiongraph_pb2, motiongraph_pb2_grpc, health_pb2, ...) are
+found in $MOTIONGRAPH_PYTHON_STUBS, else in build/client/python/gen of this
+repository (the build makes them), else generated on the fly with protoc and
+/usr/bin/grpc_python_plugin into a temporary directory.
+
+Conventions (see proto/motiongraph/v1/motiongraph.proto): metres, seconds,
+radians; Y up, floor = XZ plane; quaternions (w, x, y, z); joints depth-first.
+"""
+
+import argparse
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(os.path.dirname(HERE))
+PROTO_ROOT = os.path.join(REPO, "proto")
+GRPC_PROTO_ROOT = "/usr/share/grpc-proto/grpc"
+
+
+def _stubs_present(directory):
+    return os.path.isfile(
+        os.path.join(directory, "motiongraph", "v1", "motiongraph_pb2_grpc.py")
+    ) and os.path.isfile(os.path.join(directory, "health", "v1", "health_pb2_grpc.py"))
+
+
+def _generate_stubs():
+    """Runs protoc into a temporary directory (removed at exit)."""
+    protoc = shutil.which("protoc")
+    plugin = "/usr/bin/grpc_python_plugin"
+    if protoc is None or not os.path.exists(plugin):
+        sys.exit(
+            "motiongraph_client: no generated stubs found and protoc or "
+            "grpc_python_plugin is missing (apt-get install protobuf-compiler "
+            "protobuf-compiler-grpc grpc-proto), or set MOTIONGRAPH_PYTHON_STUBS"
+        )
+    out = tempfile.mkdtemp(prefix="motiongraph-stubs-")
+    import atexit
+
+    atexit.register(shutil.rmtree, out, True)
+    for include, proto in (
+        (PROTO_ROOT, "motiongraph/v1/motiongraph.proto"),
+        (GRPC_PROTO_ROOT, "health/v1/health.proto"),
+    ):
+        subprocess.run(
+            [protoc, "-I", include, "--python_out", out, "--grpc_out", out,
+             "--plugin=protoc-gen-grpc=" + plugin, proto],
+            check=True,
+        )
+    return out
+
+
+def _find_stubs():
+    env = os.environ.get("MOTIONGRAPH_PYTHON_STUBS")
+    if env:
+        if not _stubs_present(env):
+            sys.exit("motiongraph_client: MOTIONGRAPH_PYTHON_STUBS=%s holds no stubs" % env)
+        return env
+    built = os.path.join(REPO, "build", "client", "python", "gen")
+    if _stubs_present(built):
+        return built
+    return _generate_stubs()
+
+
+sys.path.insert(0, _find_stubs())
+
+import grpc  # noqa: E402
+from health.v1 import health_pb2, health_pb2_grpc  # noqa: E402
+from motiongraph.v1 import motiongraph_pb2 as pb  # noqa: E402
+from motiongraph.v1 import motiongraph_pb2_grpc as pb_grpc  # noqa: E402
+
+
+# ---------------------------------------------------------------- connection
+
+
+def connect(args):
+    options = [
+        ("grpc.max_receive_message_length", 64 << 20),
+        # Within the server's --min-client-ping-interval-s (10 s by default).
+        ("grpc.keepalive_time_ms", 30000),
+    ]
+    if args.tls_ca:
+        with open(args.tls_ca, "rb") as f:
+            creds = grpc.ssl_channel_credentials(root_certificates=f.read())
+        if args.tls_server_name:
+            options.append(("grpc.ssl_target_name_override", args.tls_server_name))
+        return grpc.secure_channel(args.server, creds, options=options)
+    return grpc.insecure_channel(args.server, options=options)
+
+
+def metadata(args):
+    token = args.token
+    if args.token_file:
+        with open(args.token_file) as f:
+            token = f.read().strip()
+    return [("authorization", "Bearer " + token)] if token else []
+
+
+# ------------------------------------------------------------------ paths
+
+
+def circle_path(radius_m, points_per_metre=20.0):
+    """The same polyline as common/path_io CirclePath: from the origin heading
+    +Z, turning left (counter-clockwise seen from +Y), closed at the origin."""
+    n = max(8, int(math.ceil(2.0 * math.pi * radius_m * points_per_metre)))
+    points = [(0.0, 0.0)]
+    for k in range(1, n):
+        theta = 2.0 * math.pi * k / n
+        points.append((radius_m * (1.0 - math.cos(theta)), radius_m * math.sin(theta)))
+    points.append((0.0, 0.0))
+    return points
+
+
+# --------------------------------------------------------------- streaming
+
+
+def collect(stream):
+    """Reads a Synthesize/RandomWalk stream: (header, frames, summary, stats).
+    Checks that frames arrive in order without gaps."""
+    header, summary, frames = None, None, []
+    t0 = time.monotonic()
+    first_chunk_s = None
+    for message in stream:
+        kind = message.WhichOneof("kind")
+        if kind == "header":
+            header = message.header
+        elif kind == "chunk":
+            chunk = message.chunk
+            if chunk.first_frame != len(frames):
+                raise RuntimeError(
+                    "frame %d arrived, expected %d" % (chunk.first_frame, len(frames)))
+            if first_chunk_s is None:
+                first_chunk_s = time.monotonic() - t0
+            frames.extend(chunk.frames)
+        elif kind == "summary":
+            summary = message.summary
+    if header is None or summary is None:
+        raise RuntimeError("the stream ended without a header or summary")
+    return header, frames, summary, {"first_chunk_s": first_chunk_s,
+                                     "total_s": time.monotonic() - t0}
+
+
+# ------------------------------------------------------------------- BVH
+
+
+def quat_to_euler_zxy(w, x, y, z):
+    """Angles (z, x, y) in degrees with R = Rz(z) * Rx(x) * Ry(y)."""
+    r01 = 2 * (x * y - w * z)
+    r11 = 1 - 2 * (x * x + z * z)
+    r20 = 2 * (x * z - w * y)
+    r21 = 2 * (y * z + w * x)
+    r22 = 1 - 2 * (x * x + y * y)
+    sx = max(-1.0, min(1.0, r21))
+    ax = math.asin(sx)
+    if abs(sx) < 0.9999999:
+        az = math.atan2(-r01, r11)
+        ay = math.atan2(-r20, r22)
+    else:  # Gimbal lock: put the whole yaw into z.
+        r00 = 1 - 2 * (y * y + z * z)
+        r10 = 2 * (x * y + w * z)
+        az = math.atan2(r10, r00)
+        ay = 0.0
+    return tuple(math.degrees(a) for a in (az, ax, ay))
+
+
+def write_bvh(path, skeleton, frames, frame_rate_hz):
+    joints = list(skeleton.joints)
+    children = [[] for _ in joints]
+    for j, joint in enumerate(joints):
+        if joint.parent >= 0:
+            children[joint.parent].append(j)
+    cm = 100.0  # BVH in centimetres.
+    lines = ["HIERARCHY"]
+    channel_joints = []
+
+    def offset(j):
+        o = joints[j].offset_m
+        return "OFFSET %.6f %.6f %.6f" % (o.x * cm, o.y * cm, o.z * cm)
+
+    def emit(j, depth):
+        pad = "  " * depth
+        if joints[j].end_site and j > 0:
+            lines.extend([pad + "End Site", pad + "{", pad + "  " + offset(j), pad + "}"])
+            return
+        lines.append(pad + ("ROOT " if j == 0 else "JOINT ") + joints[j].name)
+        lines.append(pad + "{")
+        lines.append(pad + "  " + offset(j))
+        if j == 0:
+            lines.append(pad + "  CHANNELS 6 Xposition Yposition Zposition "
+                         "Zrotation Xrotation Yrotation")
+        else:
+            lines.append(pad + "  CHANNELS 3 Zrotation Xrotation Yrotation")
+        channel_joints.append(j)
+        for c in children[j]:
+            emit(c, depth + 1)
+        if not children[j]:  # Readers expect an End Site under a leaf joint.
+            lines.extend([pad + "  End Site", pad + "  {", pad + "    OFFSET 0 0 0",
+                          pad + "  }"])
+        lines.append(pad + "}")
+
+    emit(0, 0)
+    lines.append("MOTION")
+    lines.append("Frames: %d" % len(frames))
+    lines.append("Frame Time: %.8f" % (1.0 / frame_rate_hz))
+    for frame in frames:
+        values = []
+        q = frame.local_rotations_wxyz
+        for j in channel_joints:
+            if j == 0:
+                values.extend(v * cm for v in frame.root_position_m)
+            values.extend(quat_to_euler_zxy(q[4 * j], q[4 * j + 1], q[4 * j + 2], q[4 * j + 3]))
+        lines.append(" ".join("%.6f" % v for v in values))
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def write_json(path, header, frames, summary):
+    doc = {
+        "graph": header.graph,
+        "frame_rate_hz": header.frame_rate_hz,
+        "joints": [j.name for j in header.skeleton.joints],
+        "root_positions_m": [list(f.root_position_m) for f in frames],
+        "local_rotations_wxyz": [list(f.local_rotations_wxyz) for f in frames],
+        "frames": summary.frames,
+    }
+    with open(path, "w") as f:
+        json.dump(doc, f)
+
+
+def save(args, header, frames, summary):
+    if not args.out:
+        return
+    if args.out.lower().endswith(".json"):
+        write_json(args.out, header, frames, summary)
+    else:
+        write_bvh(args.out, header.skeleton, frames, header.frame_rate_hz)
+
+
+# ------------------------------------------------------------------- verbs
+
+
+def cmd_list(args, stub):
+    response = stub.ListGraphs(pb.ListGraphsRequest(), metadata=metadata(args),
+                               timeout=args.timeout)
+    for g in response.graphs:
+        print("%s: skeleton %s, %.0f Hz, %d clips, %d frames, %d nodes, %d edges, "
+              "%d transitions, %.1f%% kept, window %.3f s"
+              % (g.name, g.skeleton_name, g.frame_rate_hz, g.clips, g.database_frames,
+                 g.nodes, g.edges, g.transitions, 100 * g.frames_kept_fraction, g.window_s))
+
+
+def cmd_skeleton(args, stub):
+    response = stub.GetSkeleton(pb.GetSkeletonRequest(graph=args.graph),
+                                metadata=metadata(args), timeout=args.timeout)
+    for j, joint in enumerate(response.skeleton.joints):
+        o = joint.offset_m
+        print("%2d %-14s parent %2d offset (%.4f, %.4f, %.4f) m%s"
+              % (j, joint.name, joint.parent, o.x, o.y, o.z,
+                 " end site" if joint.end_site else ""))
+
+
+def report(header, frames, summary, timing):
+    m = summary.metrics
+    print("%s: %d frames (%.2f s at %.0f Hz), first chunk after %.1f ms, all in %.1f ms"
+          % (header.graph, len(frames), m.duration_s, header.frame_rate_hz,
+             1000 * (timing["first_chunk_s"] or 0), 1000 * timing["total_s"]))
+    print("  RMS deviation %.4f m, max %.3f m, footslide per transition frame %.4f m, "
+          "%d transitions, search CPU %.1f ms%s"
+          % (m.rms_deviation_m, m.max_deviation_m, m.avg_footslide_per_transition_frame_m,
+             m.transitions_used, 1000 * m.search_cpu_s,
+             ", reached the end" if summary.halted else ""))
+
+
+def cmd_circle(args, stub):
+    request = pb.SynthesizeRequest(graph=args.graph, client_tag="python-example")
+    for x, z in circle_path(args.radius):
+        request.path.add(x_m=x, z_m=z)
+    stream = stub.Synthesize(request, metadata=metadata(args), timeout=args.timeout)
+    header, frames, summary, timing = collect(stream)
+    if summary.frames != len(frames):
+        raise RuntimeError("summary says %d frames, got %d" % (summary.frames, len(frames)))
+    save(args, header, frames, summary)
+    report(header, frames, summary, timing)
+
+
+def cmd_random(args, stub):
+    request = pb.RandomWalkRequest(graph=args.graph, seconds=args.seconds, seed=args.seed,
+                                   client_tag="python-example")
+    stream = stub.RandomWalk(request, metadata=metadata(args), timeout=args.timeout)
+    header, frames, summary, timing = collect(stream)
+    save(args, header, frames, summary)
+    report(header, frames, summary, timing)
+
+
+def cmd_stats(args, stub):
+    s = stub.GetServerStats(pb.GetServerStatsRequest(), metadata=metadata(args),
+                            timeout=args.timeout)
+    print("%s: up %.1f s, %d/%d streams, %d workers, RSS %.1f MiB"
+          % (s.server_id, s.uptime_s, s.active_streams, s.max_concurrent_streams,
+             s.worker_threads, s.resident_memory_bytes / 2**20))
+    for c in s.counts:
+        print("  %-14s %-18s %d" % (c.method, c.code, c.count))
+
+
+def cmd_health(args, channel):
+    stub = health_pb2_grpc.HealthStub(channel)
+    response = stub.Check(health_pb2.HealthCheckRequest(service=args.service),
+                          timeout=args.timeout)
+    print(health_pb2.HealthCheckResponse.ServingStatus.Name(response.status))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--server", default="127.0.0.1:50051", help="host:port")
+    parser.add_argument("--token", default="", help="Bearer token")
+    parser.add_argument("--token-file", default="", help="File holding the bearer token")
+    parser.add_argument("--tls-ca", default="", help="PEM root certificate: use TLS")
+    parser.add_argument("--tls-server-name", default="", help="Override the TLS name")
+    parser.add_argument("--timeout", type=float, default=60.0, help="Deadline, seconds")
+    verbs = parser.add_subparsers(dest="verb", required=True)
+    verbs.add_parser("list", help="Graphs on the server")
+    p = verbs.add_parser("skeleton", help="Joints of a graph's skeleton")
+    p.add_argument("--graph", default="walk-run")
+    p = verbs.add_parser("circle", help="Follow a circle; write BVH or JSON")
+    p.add_argument("--graph", default="walk-run")
+    p.add_argument("--radius", type=float, default=1.41, help="metres")
+    p.add_argument("--out", default="", help="OUT.bvh or OUT.json")
+    p = verbs.add_parser("random", help="Seeded random walk; write BVH or JSON")
+    p.add_argument("--graph", default="walk-run")
+    p.add_argument("--seconds", type=float, default=10.0)
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--out", default="")
+    verbs.add_parser("stats", help="Server counters")
+    p = verbs.add_parser("health", help="gRPC health check (no token needed)")
+    p.add_argument("--service", default="")
+    args = parser.parse_args()
+
+    channel = connect(args)
+    try:
+        if args.verb == "health":
+            cmd_health(args, channel)
+            return 0
+        stub = pb_grpc.MotionGraphServiceStub(channel)
+        {"list": cmd_list, "skeleton": cmd_skeleton, "circle": cmd_circle,
+         "random": cmd_random, "stats": cmd_stats}[args.verb](args, stub)
+    except grpc.RpcError as e:
+        print("motiongraph_client: %s: %s" % (e.code().name, e.details()), file=sys.stderr)
+        return 1
+    finally:
+        channel.close()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,272 @@
+// Graph loading, building and caching.
+#include "server/graph_loader.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <system_error>
+
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "common/file_io.h"
+#include "common/graph_build.h"
+#include "common/graph_file.h"
+#include "common/graph_sources.h"
+#include "common/status_macros.h"
+
+namespace motiongraph::server {
+namespace {
+
+namespace fs = std::filesystem;
+
+double SecondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+      .count();
+}
+
+void Log(const GraphLoadOptions& o, const std::string& line) {
+  if (o.log) o.log(line);
+}
+
+std::string Describe(const MotionGraph& g) {
+  return absl::StrFormat(
+      "%d clips, %d frames at %.0f Hz, %d nodes, %d edges, %.1f%% kept",
+      static_cast<int>(g.clips().size()), g.num_database_frames(),
+      g.frame_rate_hz(), static_cast<int>(g.nodes().size()),
+      static_cast<int>(g.edges().size()), 100 * g.FractionOfFramesKept());
+}
+
+bool Stopped(const GraphLoadOptions& o) {
+  return o.stop != nullptr && o.stop->load();
+}
+
+// Every *.mgraph directly in `dir`, sorted, as (name, path).
+absl::StatusOr<std::vector<std::pair<std::string, std::string>>> ListGraphFiles(
+    const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    return absl::NotFoundError(
+        absl::StrCat("--graphs ", dir, ": no such directory"));
+  }
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    if (!e.is_regular_file(ec) || e.path().extension() != ".mgraph") continue;
+    out.emplace_back(e.path().stem().string(), e.path().string());
+  }
+  if (ec) {
+    return absl::PermissionDeniedError(
+        absl::StrCat("--graphs ", dir, ": ", ec.message()));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Logs one line per stage and per quarter of a stage (the build calls this
+// often).
+std::function<void(absl::string_view, double)> ProgressLogger(
+    const GraphLoadOptions& o, const std::string& name) {
+  auto last_stage = std::make_shared<std::string>();
+  auto last_quarter = std::make_shared<int>(-1);
+  return
+      [&o, name, last_stage, last_quarter](absl::string_view stage, double f) {
+        const int quarter =
+            static_cast<int>(std::floor(std::clamp(f, 0.0, 1.0) * 4));
+        if (stage == *last_stage && quarter == *last_quarter) return;
+        *last_stage = std::string(stage);
+        *last_quarter = quarter;
+        Log(o, absl::StrFormat("graph %s: building: %s %3.0f%%", name, stage,
+                               100.0 * f));
+      };
+}
+
+// Removes NAME-<16 hex>.mgraph files in `dir` other than `keep`.
+void RemoveStaleCacheEntries(const GraphLoadOptions& o, const std::string& dir,
+                             const std::string& name, const std::string& keep) {
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string file = e.path().filename().string();
+    if (file.size() != name.size() + 1 + 16 + 7 ||
+        !absl::StartsWith(file, name + "-") ||
+        !absl::EndsWith(file, ".mgraph") || e.path().string() == keep) {
+      continue;
+    }
+    const std::string hex = file.substr(name.size() + 1, 16);
+    if (hex.find_first_not_of("0123456789abcdef") != std::string::npos) {
+      continue;
+    }
+    std::error_code rm;
+    if (fs::remove(e.path(), rm)) {
+      Log(o, absl::StrCat("graph ", name, ": removed stale cache entry ",
+                          e.path().string()));
+    }
+  }
+}
+
+absl::StatusOr<MotionGraph> BuildOrLoadCached(const GraphLoadOptions& o,
+                                              const GraphBuildSpec& spec,
+                                              std::string* origin) {
+  const auto t0 = std::chrono::steady_clock::now();
+  GraphSourceOptions sources;
+  sources.data_dir = spec.subdir.empty()
+                         ? o.data_dir
+                         : (fs::path(o.data_dir) / spec.subdir).string();
+  sources.clip_glob = spec.clip_glob;
+  sources.fps = spec.fps;
+  Log(o, absl::StrCat("graph ", spec.name, ": reading clips '",
+                      spec.clip_glob.empty() ? "*" : spec.clip_glob, "' from ",
+                      sources.data_dir));
+  MG_ASSIGN_OR_RETURN(GraphSources src, LoadGraphSources(sources));
+  GraphBuildOptions build;
+  build.threads = o.build_threads;
+  const std::string info = DescribeBuild(sources, build) + src.info;
+  const std::uint64_t key =
+      Fnv1a64(absl::StrCat(info, "\ngraph-file-version: ", kGraphFileVersion));
+  const std::string cache_file =
+      (fs::path(o.cache_dir) /
+       absl::StrFormat("%s-%016x.mgraph", spec.name, key))
+          .string();
+  *origin = cache_file;
+  std::error_code ec;
+  if (fs::exists(cache_file, ec)) {
+    absl::StatusOr<MotionGraph> cached = ReadGraphFile(cache_file);
+    if (cached.ok() && cached->build_info() == info) {
+      Log(o, absl::StrFormat("graph %s: loaded cache %s (%.2f s)", spec.name,
+                             cache_file, SecondsSince(t0)));
+      return cached;
+    }
+    Log(o,
+        absl::StrCat(
+            "graph ", spec.name, ": ignoring cache ", cache_file, ": ",
+            cached.ok() ? "build record differs" : cached.status().ToString()));
+  }
+  Log(o, absl::StrFormat("graph %s: building from %d clips (%d frames at "
+                         "%.0f Hz); cache %s",
+                         spec.name, src.db->num_clips(), src.db->num_frames(),
+                         spec.fps, cache_file));
+  build.progress = ProgressLogger(o, spec.name);
+  MG_ASSIGN_OR_RETURN(BuiltGraph built,
+                      BuildMotionGraph(*src.db, src.clip_labels, build, info));
+  for (const std::string& w : built.report.warnings) {
+    Log(o, absl::StrCat("graph ", spec.name, ": warning: ", w));
+  }
+  fs::create_directories(o.cache_dir, ec);
+  if (absl::Status s = WriteGraphFile(cache_file, built.graph); !s.ok()) {
+    Log(o, absl::StrCat("graph ", spec.name,
+                        ": warning: cache not written: ", s.ToString()));
+    *origin = absl::StrCat("built from ", sources.data_dir, " (not cached)");
+  } else {
+    RemoveStaleCacheEntries(o, o.cache_dir, spec.name, cache_file);
+  }
+  Log(o, absl::StrFormat("graph %s: built in %.2f s", spec.name,
+                         SecondsSince(t0)));
+  return std::move(built.graph);
+}
+
+}  // namespace
+
+absl::StatusOr<GraphBuildSpec> ParseGraphBuildSpec(absl::string_view text) {
+  GraphBuildSpec spec;
+  const std::size_t eq = text.find('=');
+  if (eq == absl::string_view::npos) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--build '", text, "': expected NAME=SUBDIR:GLOB@FPS, e.g. ",
+        FormatGraphBuildSpec(DefaultGraphBuildSpec())));
+  }
+  spec.name = std::string(text.substr(0, eq));
+  if (!IsValidGraphName(spec.name)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--build '", text, "': graph name '", spec.name,
+                     "' must be 1-64 characters of A-Z a-z 0-9 . _ -"));
+  }
+  absl::string_view rest = text.substr(eq + 1);
+  if (const std::size_t at = rest.rfind('@'); at != absl::string_view::npos) {
+    double fps = 0;
+    if (!absl::SimpleAtod(rest.substr(at + 1), &fps) || !std::isfinite(fps) ||
+        fps < 1 || fps > 1000) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--build '", text, "': frame rate '",
+                       rest.substr(at + 1), "' is not a number in [1, 1000]"));
+    }
+    spec.fps = fps;
+    rest = rest.substr(0, at);
+  }
+  if (const std::size_t colon = rest.find(':');
+      colon != absl::string_view::npos) {
+    spec.subdir = std::string(rest.substr(0, colon));
+    rest = rest.substr(colon + 1);
+  }
+  spec.clip_glob = std::string(rest);
+  return spec;
+}
+
+std::string FormatGraphBuildSpec(const GraphBuildSpec& s) {
+  return absl::StrCat(s.name, "=", s.subdir.empty() ? "" : s.subdir + ":",
+                      s.clip_glob, "@", s.fps);
+}
+
+GraphBuildSpec DefaultGraphBuildSpec() {
+  return GraphBuildSpec{"walk-run", "16", "16_1[1-9],16_[2-5][0-9]", 30};
+}
+
+std::string DefaultCacheDirectory() {
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && xdg[0] == '/') {
+    return (fs::path(xdg) / "motiongraph").string();
+  }
+  if (const char* home = std::getenv("HOME"); home && home[0] != '\0') {
+    return (fs::path(home) / ".cache" / "motiongraph").string();
+  }
+  return ".motiongraph-cache";
+}
+
+absl::Status LoadGraphs(const GraphLoadOptions& o, GraphRegistry& registry) {
+  if (!o.graphs_dir.empty()) {
+    MG_ASSIGN_OR_RETURN(auto files, ListGraphFiles(o.graphs_dir));
+    for (const auto& [name, path] : files) {
+      if (Stopped(o)) return absl::CancelledError("loading stopped");
+      const auto t0 = std::chrono::steady_clock::now();
+      if (!IsValidGraphName(name)) {
+        return absl::InvalidArgumentError(
+            absl::StrCat(path, ": graph name '", name,
+                         "' must be 1-64 characters of A-Z a-z 0-9 . _ -"));
+      }
+      MG_ASSIGN_OR_RETURN(MotionGraph g, ReadGraphFile(path));
+      const std::string line = Describe(g);
+      MG_RETURN_IF_ERROR(
+          registry.Add(MakeLoadedGraph(name, path, std::move(g))));
+      Log(o, absl::StrFormat("graph %s: loaded %s: %s (%.2f s)", name, path,
+                             line, SecondsSince(t0)));
+    }
+  }
+  for (const GraphBuildSpec& spec : o.builds) {
+    if (Stopped(o)) return absl::CancelledError("loading stopped");
+    if (registry.Contains(spec.name)) {
+      Log(o, absl::StrCat("graph ", spec.name, ": already loaded (",
+                          registry.Find(spec.name)->origin, "), not built"));
+      continue;
+    }
+    std::string origin;
+    absl::StatusOr<MotionGraph> g = BuildOrLoadCached(o, spec, &origin);
+    if (!g.ok()) {
+      return absl::Status(g.status().code(),
+                          absl::StrCat("graph ", spec.name, " (--build ",
+                                       FormatGraphBuildSpec(spec),
+                                       "): ", g.status().message()));
+    }
+    const std::string line = Describe(*g);
+    MG_RETURN_IF_ERROR(
+        registry.Add(MakeLoadedGraph(spec.name, origin, *std::move(g))));
+    Log(o, absl::StrCat("graph ", spec.name, ": ready: ", line));
+  }
+  if (registry.size() == 0) {
+    return absl::FailedPreconditionError(
+        "no graphs to serve: --graphs holds no .mgraph file and no --build "
+        "spec was given");
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace motiongraph::server

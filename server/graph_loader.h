@@ -1,0 +1,71 @@
+// Filling a GraphRegistry at server start: every NAME.mgraph of a graphs
+// directory, then each build spec whose name is still missing, built from
+// mocap and cached.
+//
+// A build spec "NAME=SUBDIR:GLOB@FPS" takes the clips matching GLOB (the
+// mocap loader's glob: '*', '?', '[...]', ',' alternatives) from
+// DATA/SUBDIR, resamples them to FPS Hz and builds with the default
+// GraphBuildOptions. The built graph is written to CACHE/NAME-HASH.mgraph,
+// where HASH is the FNV-1a 64 of the build description (DescribeBuild), the
+// source files' sizes and checksums and the graph file version: the next
+// start finds it, and a changed clip, option or format rebuilds (stale
+// NAME-*.mgraph entries are then removed).
+#ifndef MOTIONGRAPH_SERVER_GRAPH_LOADER_H_
+#define MOTIONGRAPH_SERVER_GRAPH_LOADER_H_
+
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "server/graph_registry.h"
+
+namespace motiongraph::server {
+
+struct GraphBuildSpec {
+  std::string name;       // Graph name (IsValidGraphName).
+  std::string subdir;     // Relative to the data directory; "" = itself.
+  std::string clip_glob;  // "" = every clip.
+  double fps = 30;        // Resampling rate, Hz.
+};
+
+// "NAME=SUBDIR:GLOB@FPS"; "SUBDIR:" and "@FPS" are optional (defaults: the
+// data directory itself, 30 Hz). InvalidArgument naming the part that is
+// wrong.
+absl::StatusOr<GraphBuildSpec> ParseGraphBuildSpec(absl::string_view text);
+std::string FormatGraphBuildSpec(const GraphBuildSpec& spec);
+
+// The out-of-the-box graph: "walk-run", subject 16's walks and runs at 30 Hz
+// ("walk-run=16:16_1[1-9],16_[2-5][0-9]@30").
+GraphBuildSpec DefaultGraphBuildSpec();
+
+// $XDG_CACHE_HOME/motiongraph, else $HOME/.cache/motiongraph, else
+// ./.motiongraph-cache.
+std::string DefaultCacheDirectory();
+
+struct GraphLoadOptions {
+  std::string graphs_dir;  // "" = none.
+  std::string data_dir;    // Mocap root for builds.
+  std::vector<GraphBuildSpec> builds;
+  std::string cache_dir;  // Where built graphs are kept.
+  int build_threads = 0;  // GraphBuildOptions::threads (0 = all cores).
+  // One progress/result line at a time (no trailing newline).
+  std::function<void(const std::string&)> log;
+  // Checked between graphs: true stops loading (Cancelled).
+  const std::atomic<bool>* stop = nullptr;
+};
+
+// Loads/builds everything into `registry`. Errors: NotFound (missing
+// directory or clips), InvalidArgument (bad graph name or file), DataLoss
+// (corrupt graph file in graphs_dir), FailedPrecondition (nothing to serve,
+// or a build that yields no graph), AlreadyExists (duplicate names), Cancelled
+// (stop). A corrupt or mismatching cache entry is rebuilt, not an error; a
+// cache that cannot be written is logged and the graph still served.
+absl::Status LoadGraphs(const GraphLoadOptions& options,
+                        GraphRegistry& registry);
+
+}  // namespace motiongraph::server
+
+#endif  // MOTIONGRAPH_SERVER_GRAPH_LOADER_H_

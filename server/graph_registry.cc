@@ -1,0 +1,93 @@
+// Graph registry.
+#include "server/graph_registry.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+
+namespace motiongraph::server {
+namespace {
+
+// Root travel on the floor (x, z) over a clip's frames divided by its
+// duration, the largest over clips. Clips shorter than half a second are
+// skipped: their mean speed says little.
+double TopClipSpeed(const MotionGraph& g) {
+  const auto root = g.root_positions();
+  double best = 0;
+  for (const GraphClip& c : g.clips()) {
+    const int frames = c.end - c.begin;
+    if (frames < 2 || frames < g.frame_rate_hz() / 2) continue;
+    double arc = 0;
+    for (int f = c.begin + 1; f < c.end; ++f) {
+      arc += std::hypot(root[f].x - root[f - 1].x, root[f].z - root[f - 1].z);
+    }
+    best = std::max(best, arc * g.frame_rate_hz() / (frames - 1));
+  }
+  return best;
+}
+
+}  // namespace
+
+std::shared_ptr<const LoadedGraph> MakeLoadedGraph(std::string name,
+                                                   std::string origin,
+                                                   MotionGraph graph) {
+  auto g = std::make_shared<LoadedGraph>();
+  g->name = std::move(name);
+  g->origin = std::move(origin);
+  g->graph = std::move(graph);
+  g->tracks = EdgeTracks::Build(g->graph);
+  g->contacts = FootContacts::Build(g->graph);
+  g->top_clip_speed_m_s = TopClipSpeed(g->graph);
+  return g;
+}
+
+bool IsValidGraphName(absl::string_view name) {
+  if (name.empty() || name.size() > 64) return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+           (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
+  });
+}
+
+absl::Status GraphRegistry::Add(std::shared_ptr<const LoadedGraph> graph) {
+  if (!IsValidGraphName(graph->name)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("graph name '", graph->name,
+                     "' must be 1-64 characters of A-Z a-z 0-9 . _ -"));
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  auto [it, inserted] = graphs_.emplace(graph->name, graph);
+  if (!inserted) {
+    return absl::AlreadyExistsError(
+        absl::StrCat("two graphs are named '", graph->name,
+                     "': ", it->second->origin, " and ", graph->origin));
+  }
+  return absl::OkStatus();
+}
+
+std::shared_ptr<const LoadedGraph> GraphRegistry::Find(
+    absl::string_view name) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = graphs_.find(name);
+  return it == graphs_.end() ? nullptr : it->second;
+}
+
+bool GraphRegistry::Contains(absl::string_view name) const {
+  return Find(name) != nullptr;
+}
+
+std::vector<std::shared_ptr<const LoadedGraph>> GraphRegistry::List() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<std::shared_ptr<const LoadedGraph>> out;
+  out.reserve(graphs_.size());
+  for (const auto& [name, g] : graphs_) out.push_back(g);
+  return out;
+}
+
+int GraphRegistry::size() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return static_cast<int>(graphs_.size());
+}
+
+}  // namespace motiongraph::server

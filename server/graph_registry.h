@@ -1,0 +1,65 @@
+// The graphs a server holds, by name, each with what every request on it
+// needs precomputed once at load: the search's per-edge root tracks, the foot
+// contacts for the sliding metrics, and the fastest clip speed (for the
+// motion-duration check of a path).
+//
+// A LoadedGraph is immutable once made and shared by pointer, so a request
+// keeps its graph alive without holding any lock. The registry is filled
+// while the server is loading and only read afterwards; every method is
+// thread-safe.
+#ifndef MOTIONGRAPH_SERVER_GRAPH_REGISTRY_H_
+#define MOTIONGRAPH_SERVER_GRAPH_REGISTRY_H_
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/strings/string_view.h"
+#include "common/metrics.h"
+#include "common/motion_graph.h"
+#include "common/walk.h"
+
+namespace motiongraph::server {
+
+struct LoadedGraph {
+  std::string name;    // Request name, e.g. "walk-run".
+  std::string origin;  // Where it came from (file path), for logs.
+  MotionGraph graph;
+  EdgeTracks tracks;
+  FootContacts contacts;
+  // Highest mean floor speed of any clip (root arc length / duration), m/s.
+  double top_clip_speed_m_s = 0;
+};
+
+// Precomputes tracks, contacts and speed (O(pool frames)).
+std::shared_ptr<const LoadedGraph> MakeLoadedGraph(std::string name,
+                                                   std::string origin,
+                                                   MotionGraph graph);
+
+// True for 1-64 characters of [A-Za-z0-9._-]: names appear in file names,
+// logs and metadata.
+bool IsValidGraphName(absl::string_view name);
+
+class GraphRegistry {
+ public:
+  // AlreadyExists if the name is taken; InvalidArgument for a bad name.
+  absl::Status Add(std::shared_ptr<const LoadedGraph> graph);
+  // nullptr if unknown.
+  std::shared_ptr<const LoadedGraph> Find(absl::string_view name) const;
+  bool Contains(absl::string_view name) const;
+  // Sorted by name.
+  std::vector<std::shared_ptr<const LoadedGraph>> List() const;
+  int size() const;
+
+ private:
+  mutable std::mutex mu_;
+  std::map<std::string, std::shared_ptr<const LoadedGraph>, std::less<>>
+      graphs_;
+};
+
+}  // namespace motiongraph::server
+
+#endif  // MOTIONGRAPH_SERVER_GRAPH_REGISTRY_H_

@@ -1,0 +1,63 @@
+// Limit validation.
+#include "server/limits.h"
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+#include "absl/strings/str_cat.h"
+
+namespace motiongraph::server {
+
+absl::Status ValidateLimits(const ServerLimits& l) {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  if (l.max_path_points < 2) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--max-path-points ", l.max_path_points, " must be at least 2"));
+  }
+  if (!positive(l.max_path_length_m)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--max-path-length-m ", l.max_path_length_m, " must be positive"));
+  }
+  if (!positive(l.max_motion_s) || l.max_motion_s > 3600) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--max-motion-s ", l.max_motion_s, " must be in (0, 3600]"));
+  }
+  if (l.max_frames < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--max-frames ", l.max_frames, " must be at least 1"));
+  }
+  if (!positive(l.max_horizon_s) || l.max_horizon_s > 60) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--max-horizon-s ", l.max_horizon_s, " must be in (0, 60]"));
+  }
+  if (l.max_streams < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--max-streams ", l.max_streams, " must be at least 1"));
+  }
+  if (l.worker_threads < 0 || l.worker_threads > 1024) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--worker-threads ", l.worker_threads, " must be in [0, 1024]"));
+  }
+  if (l.queue_bound < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--queue-bound ", l.queue_bound, " must be >= 0"));
+  }
+  if (l.stream_buffer_messages < 1) {
+    return absl::InvalidArgumentError("stream buffer must hold a message");
+  }
+  if (!positive(l.search_cpu_s_per_horizon)) {
+    return absl::InvalidArgumentError(absl::StrCat("--search-cpu-guard-s ",
+                                                   l.search_cpu_s_per_horizon,
+                                                   " must be positive"));
+  }
+  return absl::OkStatus();
+}
+
+int ResolvedWorkerThreads(const ServerLimits& l) {
+  if (l.worker_threads > 0) return l.worker_threads;
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  return std::max(4, 4 * std::max(1, cores));
+}
+
+}  // namespace motiongraph::server

@@ -1,0 +1,147 @@
+// motiongraph-server: parses flags, runs a Server until SIGINT/SIGTERM, then
+// drains for --drain-timeout-s and exits 0 (1 if graphs failed to load, 2 for
+// bad flags).
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "server/graph_loader.h"
+#include "server/log.h"
+#include "server/server.h"
+#include "server/termination_signals.h"
+
+namespace mgs = motiongraph::server;
+
+int main(int argc, char** argv) {
+  // Before any thread exists, so every thread inherits the mask.
+  if (absl::Status s = mgs::TerminationSignals::Block(); !s.ok()) {
+    std::fprintf(stderr, "motiongraph-server: %s\n", s.ToString().c_str());
+    return 1;
+  }
+  mgs::Server::Options o;
+  mgs::ServerLimits& l = o.limits;
+  std::vector<std::string> builds;
+  double drain_timeout_s = 20;
+
+  CLI::App app{"motiongraph-server: motion synthesis over gRPC"};
+  app.add_option("--listen", o.listen, "host:port to listen on (port 0: any)")
+      ->capture_default_str();
+  app.add_option("--port-file", o.port_file, "Write the bound port here");
+  app.add_option("--graphs", o.graphs_dir, "Serve every NAME.mgraph here");
+  app.add_option("--data", o.data_dir,
+                 "Mocap root for --build (default $MOTIONGRAPH_DATA)");
+  app.add_option("--build", builds,
+                 "Graph to build when missing from --graphs: "
+                 "NAME=SUBDIR:GLOB@FPS (repeatable; 'none' for no build)")
+      ->default_str(mgs::FormatGraphBuildSpec(mgs::DefaultGraphBuildSpec()));
+  app.add_option("--cache-dir", o.cache_dir,
+                 "Built graphs are cached here (default "
+                 "$XDG_CACHE_HOME/motiongraph or ~/.cache/motiongraph)");
+  app.add_option("--build-threads", o.build_threads,
+                 "Threads for graph builds (0 = all cores)")
+      ->capture_default_str();
+  app.add_option("--tls-cert", o.tls_cert_file, "PEM certificate chain (TLS)");
+  app.add_option("--tls-key", o.tls_key_file, "PEM private key (TLS)");
+  app.add_option("--auth-token-file", o.auth_token_file,
+                 "Require 'authorization: Bearer <token in this file>'");
+  app.add_option("--drain-timeout-s", drain_timeout_s,
+                 "On SIGTERM/SIGINT, let running calls finish this long")
+      ->capture_default_str();
+  app.add_option("--max-path-points", l.max_path_points,
+                 "Points in a request's path")
+      ->capture_default_str();
+  app.add_option("--max-path-length-m", l.max_path_length_m,
+                 "Length of a request's path, metres")
+      ->capture_default_str();
+  app.add_option("--max-motion-s", l.max_motion_s,
+                 "Motion generated per request, seconds")
+      ->capture_default_str();
+  app.add_option("--max-frames", l.max_frames, "Frames generated per request")
+      ->capture_default_str();
+  app.add_option("--max-horizon-s", l.max_horizon_s,
+                 "Largest search.horizon_s a request may ask for")
+      ->capture_default_str();
+  app.add_option("--max-streams", l.max_streams,
+                 "Concurrent Synthesize/RandomWalk streams")
+      ->capture_default_str();
+  app.add_option("--worker-threads", l.worker_threads,
+                 "Search threads (0 = 4 per core, at least 4)")
+      ->capture_default_str();
+  app.add_option("--queue-bound", l.queue_bound,
+                 "Searches waiting for a worker before RESOURCE_EXHAUSTED")
+      ->capture_default_str();
+  app.add_option("--search-cpu-guard-s", l.search_cpu_s_per_horizon,
+                 "Search CPU seconds per horizon before the best walk so far "
+                 "is taken")
+      ->capture_default_str();
+  app.add_option("--keepalive-time-s", o.keepalive_time_s,
+                 "Ping idle connections this often")
+      ->capture_default_str();
+  app.add_option("--keepalive-timeout-s", o.keepalive_timeout_s,
+                 "Drop a connection whose ping is unanswered this long")
+      ->capture_default_str();
+  app.add_option("--min-client-ping-interval-s", o.min_client_ping_interval_s,
+                 "Clients may send keepalive pings this often")
+      ->capture_default_str();
+  app.add_option("--max-connection-age-s", o.max_connection_age_s,
+                 "Close connections after this long (0 = never)")
+      ->capture_default_str();
+  app.add_option("--max-receive-message-bytes", o.max_receive_message_bytes,
+                 "Largest request message")
+      ->capture_default_str();
+  app.add_option("--max-send-message-bytes", o.max_send_message_bytes,
+                 "Largest response message")
+      ->capture_default_str();
+  app.add_option("--server-id", o.server_id, "Default: hostname:pid");
+  CLI11_PARSE(app, argc, argv);
+
+  if (!builds.empty()) {
+    o.builds.clear();
+    for (const std::string& text : builds) {
+      if (text == "none") continue;
+      absl::StatusOr<mgs::GraphBuildSpec> spec = mgs::ParseGraphBuildSpec(text);
+      if (!spec.ok()) {
+        std::fprintf(stderr, "motiongraph-server: %s\n",
+                     std::string(spec.status().message()).c_str());
+        return 2;
+      }
+      o.builds.push_back(*spec);
+    }
+  }
+  if (!(drain_timeout_s >= 0)) {
+    std::fprintf(stderr,
+                 "motiongraph-server: --drain-timeout-s must be >= 0\n");
+    return 2;
+  }
+
+  mgs::Server server;
+  if (absl::Status s = server.Start(o); !s.ok()) {
+    std::fprintf(stderr, "motiongraph-server: %s\n", s.ToString().c_str());
+    return s.code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
+  }
+  std::atomic<bool> finished{false};
+  std::thread signals([&] {
+    const int sig = mgs::TerminationSignals::WaitForSignal();
+    if (finished.load()) return;
+    mgs::LogLine(absl::StrCat("received ", sig == SIGINT ? "SIGINT" : "SIGTERM",
+                              ", draining for up to ", drain_timeout_s, " s"));
+    server.Shutdown(std::chrono::system_clock::now() +
+                    std::chrono::milliseconds(
+                        static_cast<long long>(drain_timeout_s * 1000)));
+  });
+  const absl::Status status = server.Wait();
+  finished.store(true);
+  mgs::TerminationSignals::Wake();
+  signals.join();
+  if (!status.ok()) {
+    std::fprintf(stderr, "motiongraph-server: %s\n", status.ToString().c_str());
+    return 1;
+  }
+  return 0;
+}

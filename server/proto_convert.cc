@@ -1,0 +1,80 @@
+// Engine -> proto conversions.
+#include "server/proto_convert.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace motiongraph::server {
+
+void SkeletonToProto(const Skeleton& s, motiongraph::v1::Skeleton* out) {
+  out->set_name(s.name());
+  out->mutable_joints()->Reserve(s.num_joints());
+  for (int j = 0; j < s.num_joints(); ++j) {
+    motiongraph::v1::Joint* joint = out->add_joints();
+    joint->set_name(s.names()[j]);
+    joint->set_parent(s.parents()[j]);
+    const glm::vec3 o = s.offsets()[j];
+    joint->mutable_offset_m()->set_x(o.x);
+    joint->mutable_offset_m()->set_y(o.y);
+    joint->mutable_offset_m()->set_z(o.z);
+    joint->set_end_site(s.is_end_site()[j] != 0);
+  }
+}
+
+void GraphSummaryToProto(const LoadedGraph& lg,
+                         motiongraph::v1::GraphSummary* out) {
+  const MotionGraph& g = lg.graph;
+  out->set_name(lg.name);
+  out->set_skeleton_name(g.skeleton().name());
+  out->set_frame_rate_hz(g.frame_rate_hz());
+  out->set_database_frames(g.num_database_frames());
+  out->set_nodes(static_cast<int>(g.nodes().size()));
+  out->set_edges(static_cast<int>(g.edges().size()));
+  out->set_transitions(static_cast<int>(g.transitions().size()));
+  for (const std::string& label : g.labels()) out->add_labels(label);
+  out->set_frames_kept_fraction(g.FractionOfFramesKept());
+  out->set_window_s(g.window_frames() / g.frame_rate_hz());
+  out->set_build_info(g.build_info());
+  out->set_joints(g.num_joints());
+  out->set_clips(static_cast<int>(g.clips().size()));
+}
+
+void MetricsToProto(const SynthesisMetrics& m, motiongraph::v1::Metrics* out) {
+  out->set_total_path_error_m2(m.total_path_error_m2);
+  out->set_mean_path_error_per_frame_m2(m.mean_path_error_m2);
+  out->set_rms_deviation_m(m.rms_deviation_m);
+  out->set_max_deviation_m(m.max_deviation_m);
+  out->set_avg_footslide_per_transition_frame_m(
+      m.avg_footslide_per_transition_frame_m);
+  out->set_mean_slide_per_contact_m(m.mean_slide_per_contact_m);
+  out->set_skate_ratio(m.skate_ratio);
+  out->set_transitions_used(m.transitions_used);
+  out->set_transition_frames(m.transition_frames);
+  out->set_duration_s(m.duration_s);
+  out->set_search_cpu_s(m.cpu_s);
+  out->set_search_cpu_s_per_motion_s(m.cpu_s_per_motion_s);
+  out->set_first_chunk_cpu_s(m.first_chunk_cpu_s);
+  out->set_first_chunk_wall_s(m.first_chunk_wall_s);
+  out->set_expansions(m.expansions);
+}
+
+void ThinnedPathToProto(
+    const Path& path,
+    google::protobuf::RepeatedPtrField<motiongraph::v1::FloorPoint>* out) {
+  const auto points = path.points();
+  const std::size_t step = static_cast<std::size_t>(
+      std::max(1.0, std::floor(kHeaderPathSpacingM / path.spacing_m() + 1e-9)));
+  out->Reserve(static_cast<int>(points.size() / step + 2));
+  for (std::size_t i = 0; i < points.size(); i += step) {
+    motiongraph::v1::FloorPoint* p = out->Add();
+    p->set_x_m(points[i].x);
+    p->set_z_m(points[i].y);
+  }
+  if ((points.size() - 1) % step != 0) {
+    motiongraph::v1::FloorPoint* p = out->Add();
+    p->set_x_m(points.back().x);
+    p->set_z_m(points.back().y);
+  }
+}
+
+}  // namespace motiongraph::server

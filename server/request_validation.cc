@@ -1,0 +1,215 @@
+// Request checks.
+#include "server/request_validation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+
+namespace motiongraph::server {
+namespace {
+
+// Coordinates beyond this are certainly a client bug (and would lose float
+// precision in the frames).
+constexpr double kMaxCoordinateM = 1e5;
+
+using absl::InvalidArgumentError;
+using absl::ResourceExhaustedError;
+using absl::StrCat;
+
+// `value` if non-zero, else `fallback` (proto3: zero means "server default").
+double OrDefault(double value, double fallback) {
+  return value == 0 ? fallback : value;
+}
+
+absl::Status CheckCoordinate(int i, const char* field, double v) {
+  if (!std::isfinite(v)) {
+    return InvalidArgumentError(
+        StrCat("path[", i, "].", field, " is not finite (", v, ")"));
+  }
+  if (std::fabs(v) > kMaxCoordinateM) {
+    return InvalidArgumentError(
+        StrCat("path[", i, "].", field, " ", v, " m is outside [-1e5, 1e5] m"));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::vector<glm::dvec2>> CheckPathPoints(
+    const motiongraph::v1::SynthesizeRequest& r, const ServerLimits& limits) {
+  const int n = r.path_size();
+  if (n == 0) {
+    return InvalidArgumentError(
+        "path is empty: give at least 2 distinct floor points (x_m, z_m)");
+  }
+  if (n > limits.max_path_points) {
+    return InvalidArgumentError(
+        StrCat("path has ", n, " points; this server accepts at most ",
+               limits.max_path_points, " (--max-path-points)"));
+  }
+  std::vector<glm::dvec2> points;
+  points.reserve(n);
+  double length = 0;
+  for (int i = 0; i < n; ++i) {
+    const motiongraph::v1::FloorPoint& p = r.path(i);
+    if (absl::Status s = CheckCoordinate(i, "x_m", p.x_m()); !s.ok()) return s;
+    if (absl::Status s = CheckCoordinate(i, "z_m", p.z_m()); !s.ok()) return s;
+    points.emplace_back(p.x_m(), p.z_m());
+    if (i > 0) length += glm::length(points[i] - points[i - 1]);
+  }
+  if (n < 2) {
+    return InvalidArgumentError(
+        "path has 1 point: give at least 2 distinct floor points");
+  }
+  if (length < PathLimits{}.min_length_m) {
+    return InvalidArgumentError(
+        StrCat("path is degenerate: its ", n, " points span ", length,
+               " m (at least 2 distinct points, ", PathLimits{}.min_length_m,
+               " m apart in total, are needed)"));
+  }
+  if (length > limits.max_path_length_m) {
+    return InvalidArgumentError(
+        absl::StrFormat("path is %.6g m long; this server accepts at most "
+                        "%.6g m (--max-path-length-m)",
+                        length, limits.max_path_length_m));
+  }
+  return points;
+}
+
+absl::Status CheckSearch(const motiongraph::v1::SearchParameters& p,
+                         const ServerLimits& limits, SearchOptions* o) {
+  o->horizon_s = OrDefault(p.horizon_s(), SearchOptions{}.horizon_s);
+  if (!std::isfinite(o->horizon_s) || !(o->horizon_s > 0)) {
+    return InvalidArgumentError(StrCat("search.horizon_s ", o->horizon_s,
+                                       " is not in (0, ", limits.max_horizon_s,
+                                       "] s"));
+  }
+  if (o->horizon_s > limits.max_horizon_s) {
+    return ResourceExhaustedError(StrCat(
+        "search.horizon_s ", o->horizon_s, " s exceeds this server's limit of ",
+        limits.max_horizon_s, " s (--max-horizon-s)"));
+  }
+  o->keep_ratio = OrDefault(p.keep_ratio(), SearchOptions{}.keep_ratio);
+  if (!(o->keep_ratio > 0 && o->keep_ratio <= 1)) {
+    return InvalidArgumentError(
+        StrCat("search.keep_ratio ", o->keep_ratio, " is not in (0, 1]"));
+  }
+  o->halt_radius_m =
+      OrDefault(p.halt_radius_m(), SearchOptions{}.halt_radius_m);
+  if (!(o->halt_radius_m > 0 && o->halt_radius_m <= kMaxHaltRadiusM)) {
+    return InvalidArgumentError(StrCat("search.halt_radius_m ",
+                                       o->halt_radius_m, " is not in (0, ",
+                                       kMaxHaltRadiusM, "] m"));
+  }
+  o->halt_min_fraction =
+      OrDefault(p.halt_min_fraction(), SearchOptions{}.halt_min_fraction);
+  if (!(o->halt_min_fraction >= 0 && o->halt_min_fraction <= 1)) {
+    return InvalidArgumentError(StrCat("search.halt_min_fraction ",
+                                       o->halt_min_fraction,
+                                       " is not in [0, 1]"));
+  }
+  o->max_cpu_s_per_horizon = limits.search_cpu_s_per_horizon;
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status ValidateGraphField(absl::string_view graph) {
+  if (graph.empty()) {
+    return InvalidArgumentError(
+        "graph is empty: name one of the graphs ListGraphs returns");
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ValidateClientTag(absl::string_view tag) {
+  if (tag.size() > kMaxClientTagChars) {
+    return InvalidArgumentError(StrCat("client_tag has ", tag.size(),
+                                       " characters; at most ",
+                                       kMaxClientTagChars, " are allowed"));
+  }
+  for (std::size_t i = 0; i < tag.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(tag[i]);
+    if (c < 0x20 || c > 0x7e) {
+      return InvalidArgumentError(
+          StrCat("client_tag character ", i, " is not printable ASCII"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+double MotionCapSeconds(const LoadedGraph& g, const ServerLimits& limits) {
+  return std::min(limits.max_motion_s,
+                  limits.max_frames / g.graph.frame_rate_hz());
+}
+
+absl::StatusOr<SynthesisPlan> PlanSynthesis(
+    const motiongraph::v1::SynthesizeRequest& r, const LoadedGraph& g,
+    const ServerLimits& limits) {
+  if (absl::Status s = ValidateClientTag(r.client_tag()); !s.ok()) return s;
+  absl::StatusOr<std::vector<glm::dvec2>> points = CheckPathPoints(r, limits);
+  if (!points.ok()) return points.status();
+  const double spacing = OrDefault(r.path_spacing_m(), kDefaultPathSpacingM);
+  if (!(spacing >= kMinPathSpacingM && spacing <= kMaxPathSpacingM)) {
+    return InvalidArgumentError(StrCat("path_spacing_m ", spacing,
+                                       " is not in [", kMinPathSpacingM, ", ",
+                                       kMaxPathSpacingM, "] m"));
+  }
+  SynthesisPlan plan;
+  if (absl::Status s = CheckSearch(r.search(), limits, &plan.search); !s.ok()) {
+    return s;
+  }
+  PathLimits path_limits;
+  path_limits.max_points = limits.max_path_points;
+  path_limits.max_length_m = limits.max_path_length_m;
+  absl::StatusOr<Path> path = Path::FromPolyline(*points, spacing, path_limits);
+  if (!path.ok()) {
+    return absl::Status(path.status().code(),
+                        StrCat("path: ", path.status().message()));
+  }
+  plan.path = *std::move(path);
+  // The search's own cap (3 s + 3x the time to walk the path at 0.5 m/s),
+  // never above the server's.
+  const double cap_s = MotionCapSeconds(g, limits);
+  plan.search.max_motion_s =
+      std::min(cap_s, 3.0 + 3.0 * plan.path.length_m() / 0.5);
+  // Even at the graph's fastest clip speed the path needs this much motion.
+  if (g.top_clip_speed_m_s > 0) {
+    const double need_s = plan.path.length_m() / g.top_clip_speed_m_s;
+    if (need_s > cap_s) {
+      return ResourceExhaustedError(absl::StrFormat(
+          "path of %.1f m needs at least %.1f s of motion at the top speed "
+          "of graph %s (%.2f m/s); this server generates at most %.1f s per "
+          "request (--max-motion-s, --max-frames)",
+          plan.path.length_m(), need_s, g.name, g.top_clip_speed_m_s, cap_s));
+    }
+  }
+  plan.global_positions = r.include_global_positions();
+  return plan;
+}
+
+absl::StatusOr<RandomWalkPlan> PlanRandomWalk(
+    const motiongraph::v1::RandomWalkRequest& r, const LoadedGraph& g,
+    const ServerLimits& limits) {
+  if (absl::Status s = ValidateClientTag(r.client_tag()); !s.ok()) return s;
+  const double cap_s = MotionCapSeconds(g, limits);
+  if (!std::isfinite(r.seconds()) || !(r.seconds() > 0)) {
+    return InvalidArgumentError(
+        StrCat("seconds ", r.seconds(), " is not in (0, ", cap_s, "]"));
+  }
+  if (r.seconds() > cap_s) {
+    return ResourceExhaustedError(StrCat(
+        "seconds ", r.seconds(), " exceeds this server's limit of ", cap_s,
+        " s of motion per request (--max-motion-s, ", "--max-frames)"));
+  }
+  RandomWalkPlan plan;
+  plan.seconds = r.seconds();
+  plan.seed = r.seed();
+  plan.frames =
+      static_cast<int>(std::ceil(r.seconds() * g.graph.frame_rate_hz()));
+  plan.global_positions = r.include_global_positions();
+  return plan;
+}
+
+}  // namespace motiongraph::server

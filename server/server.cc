@@ -1,0 +1,246 @@
+// Server lifecycle.
+#include "server/server.h"
+
+#include <grpc/grpc.h>
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/resource_quota.h>
+#include <grpcpp/security/server_credentials.h>
+#include <grpcpp/server_builder.h>
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "common/file_io.h"
+#include "common/mocap_loader.h"
+#include "common/status_macros.h"
+#include "server/log.h"
+#include "server/service_impl.h"
+
+namespace motiongraph::server {
+namespace {
+
+constexpr char kServiceName[] = "motiongraph.v1.MotionGraphService";
+
+int Millis(double seconds) {
+  return static_cast<int>(std::lround(std::min(seconds, 2e6) * 1000));
+}
+
+absl::Status ValidateOptions(const Server::Options& o) {
+  MG_RETURN_IF_ERROR(ValidateLimits(o.limits));
+  if (o.listen.empty()) return absl::InvalidArgumentError("--listen is empty");
+  if (o.tls_cert_file.empty() != o.tls_key_file.empty()) {
+    return absl::InvalidArgumentError(
+        "--tls-cert and --tls-key must be given together");
+  }
+  auto check = [](const char* flag, double v, double lo) -> absl::Status {
+    if (!std::isfinite(v) || v < lo) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(flag, " ", v, " must be at least ", lo));
+    }
+    return absl::OkStatus();
+  };
+  MG_RETURN_IF_ERROR(check("--keepalive-time-s", o.keepalive_time_s, 1));
+  MG_RETURN_IF_ERROR(check("--keepalive-timeout-s", o.keepalive_timeout_s, 1));
+  MG_RETURN_IF_ERROR(
+      check("--min-client-ping-interval-s", o.min_client_ping_interval_s, 0));
+  MG_RETURN_IF_ERROR(
+      check("--max-connection-age-s", o.max_connection_age_s, 0));
+  MG_RETURN_IF_ERROR(
+      check("max connection age grace", o.max_connection_age_grace_s, 0));
+  if (o.max_receive_message_bytes < 1024 || o.max_send_message_bytes < 1024) {
+    return absl::InvalidArgumentError("message size limits must be >= 1 KiB");
+  }
+  if (o.builds.empty() && o.graphs_dir.empty()) {
+    return absl::InvalidArgumentError(
+        "nothing to serve: give --graphs DIR or at least one --build spec");
+  }
+  return absl::OkStatus();
+}
+
+void ConfigureChannel(const Server::Options& o, grpc::ServerBuilder& b) {
+  b.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, Millis(o.keepalive_time_s));
+  b.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS,
+                       Millis(o.keepalive_timeout_s));
+  b.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
+  // Clients that send keepalive pings at most this often are not answered
+  // with GOAWAY "too_many_pings".
+  b.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS,
+                       Millis(o.min_client_ping_interval_s));
+  b.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PINGS_WITHOUT_DATA, 0);
+  if (o.max_connection_age_s > 0) {
+    b.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_MS,
+                         Millis(o.max_connection_age_s));
+    b.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_GRACE_MS,
+                         Millis(o.max_connection_age_grace_s));
+  }
+  // A second server on the same port must fail, not share it silently.
+  b.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  b.SetMaxReceiveMessageSize(o.max_receive_message_bytes);
+  b.SetMaxSendMessageSize(o.max_send_message_bytes);
+  // Each running stream holds a gRPC thread; beyond this gRPC itself answers
+  // RESOURCE_EXHAUSTED.
+  grpc::ResourceQuota quota("motiongraph-server");
+  quota.SetMaxThreads(2 * o.limits.max_streams + 32);
+  b.SetResourceQuota(quota);
+}
+
+absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> Credentials(
+    const Server::Options& o) {
+  if (o.tls_cert_file.empty()) return grpc::InsecureServerCredentials();
+  grpc::SslServerCredentialsOptions ssl;
+  grpc::SslServerCredentialsOptions::PemKeyCertPair pair;
+  MG_ASSIGN_OR_RETURN(pair.private_key, ReadFile(o.tls_key_file, 1 << 20));
+  MG_ASSIGN_OR_RETURN(pair.cert_chain, ReadFile(o.tls_cert_file, 1 << 20));
+  ssl.pem_key_cert_pairs.push_back(std::move(pair));
+  return grpc::SslServerCredentials(ssl);
+}
+
+}  // namespace
+
+Server::Server() = default;
+
+Server::~Server() {
+  if (grpc_server_ != nullptr) {
+    Shutdown(std::chrono::system_clock::now());
+    (void)Wait();
+  }
+}
+
+absl::Status Server::Start(const Options& options) {
+  if (grpc_server_ != nullptr) {
+    return absl::FailedPreconditionError("Server::Start called twice");
+  }
+  MG_RETURN_IF_ERROR(ValidateOptions(options));
+  options_ = options;
+  ServiceEnv env;
+  if (!options_.auth_token_file.empty()) {
+    MG_ASSIGN_OR_RETURN(BearerTokenAuth auth,
+                        BearerTokenAuth::FromFile(options_.auth_token_file));
+    env.auth = std::move(auth);
+  }
+  MG_ASSIGN_OR_RETURN(std::shared_ptr<grpc::ServerCredentials> creds,
+                      Credentials(options_));
+  stats_ = std::make_unique<ServerStats>(
+      options_.server_id.empty() ? DefaultServerId() : options_.server_id);
+  pool_ = std::make_unique<WorkerPool>(ResolvedWorkerThreads(options_.limits),
+                                       options_.limits.queue_bound);
+  env.registry = &registry_;
+  env.ready = &ready_;
+  env.limits = options_.limits;
+  env.pool = pool_.get();
+  env.stats = stats_.get();
+  service_ = std::make_unique<MotionGraphServiceImpl>(std::move(env));
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(options_.listen, creds, &port_);
+  builder.RegisterService(service_.get());
+  ConfigureChannel(options_, builder);
+  grpc_server_ = builder.BuildAndStart();
+  if (grpc_server_ == nullptr || port_ == 0) {
+    grpc_server_.reset();
+    pool_->Stop();
+    return absl::UnavailableError(absl::StrCat(
+        "cannot listen on ", options_.listen,
+        " (address in use, not local, or malformed; use host:port)"));
+  }
+  SetServing(false);
+  if (!options_.port_file.empty()) {
+    if (absl::Status s =
+            WriteFileAtomically(options_.port_file, absl::StrCat(port_, "\n"));
+        !s.ok()) {
+      Shutdown(std::chrono::system_clock::now());
+      (void)Wait();
+      return s;
+    }
+  }
+  LogLine(absl::StrFormat(
+      "listening on %s port %d (%s, %s); health NOT_SERVING until graphs "
+      "are ready; %d search workers, queue %d, at most %d streams",
+      options_.listen, port_,
+      options_.tls_cert_file.empty() ? "plaintext" : "TLS",
+      options_.auth_token_file.empty() ? "no token" : "bearer token required",
+      pool_->threads(), pool_->queue_bound(), options_.limits.max_streams));
+
+  GraphLoadOptions load;
+  load.graphs_dir = options_.graphs_dir;
+  load.data_dir =
+      options_.data_dir.empty() ? MocapDataDirectory() : options_.data_dir;
+  load.builds = options_.builds;
+  load.cache_dir =
+      options_.cache_dir.empty() ? DefaultCacheDirectory() : options_.cache_dir;
+  load.build_threads = options_.build_threads;
+  load.log = [](const std::string& line) { LogLine(line); };
+  load.stop = &stopping_;
+  loader_ = std::thread([this, load = std::move(load)] { Load(load); });
+  return absl::OkStatus();
+}
+
+void Server::Load(GraphLoadOptions options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  absl::Status s = LoadGraphs(options, registry_);
+  if (!s.ok()) {
+    if (!stopping_.load()) {
+      LogLine(absl::StrCat("cannot load graphs: ", s.ToString(),
+                           "; shutting down"));
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        load_status_ = s;
+      }
+      Shutdown(std::chrono::system_clock::now());
+    }
+    return;
+  }
+  std::vector<std::string> names;
+  for (const auto& g : registry_.List()) names.push_back(g->name);
+  ready_.store(true);
+  SetServing(true);
+  LogLine(absl::StrFormat(
+      "SERVING %d graph(s): %s (ready %.2f s after start)",
+      static_cast<int>(names.size()), absl::StrJoin(names, ", "),
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+          .count()));
+}
+
+void Server::SetServing(bool serving) {
+  grpc::HealthCheckServiceInterface* health =
+      grpc_server_->GetHealthCheckService();
+  if (health == nullptr) return;
+  health->SetServingStatus(kServiceName, serving);
+  health->SetServingStatus("", serving);
+}
+
+void Server::Shutdown(std::chrono::system_clock::time_point deadline) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (shut_down_ || grpc_server_ == nullptr) return;
+  shut_down_ = true;
+  stopping_.store(true);
+  const double grace_s =
+      std::chrono::duration<double>(deadline - std::chrono::system_clock::now())
+          .count();
+  LogLine(absl::StrFormat(
+      "draining: health NOT_SERVING, %d active stream(s), up to %.1f s for "
+      "running calls",
+      stats_->active_streams(), std::max(0.0, grace_s)));
+  // NOT_SERVING first and for good (later status changes are ignored).
+  if (auto* health = grpc_server_->GetHealthCheckService()) health->Shutdown();
+  grpc_server_->Shutdown(deadline);
+  pool_->Stop();
+  LogLine("stopped");
+}
+
+absl::Status Server::Wait() {
+  if (grpc_server_ == nullptr) {
+    return absl::FailedPreconditionError("the server was not started");
+  }
+  grpc_server_->Wait();
+  if (loader_.joinable()) loader_.join();
+  std::lock_guard<std::mutex> lock(mu_);
+  return load_status_;
+}
+
+}  // namespace motiongraph::server

@@ -1,0 +1,46 @@
+// The handler side of a streaming call, shared by the Synthesize and
+// RandomWalk handlers: reserve a stream slot, hand the job to the worker
+// pool, then move ready messages from the StreamQueue to the wire until the
+// job finishes, the client goes away or the deadline passes.
+//
+// While waiting the handler wakes every kCancelPollInterval to poll
+// ServerContext::IsCancelled() and the deadline; on either it closes the
+// queue (which sets the search's cancel flag) and waits for the worker to
+// stop, so a stream's slot is released only when its search has stopped.
+#ifndef MOTIONGRAPH_SERVER_STREAM_PUMP_H_
+#define MOTIONGRAPH_SERVER_STREAM_PUMP_H_
+
+#include <grpcpp/server_context.h>
+#include <grpcpp/support/sync_stream.h>
+
+#include <chrono>
+#include <functional>
+#include <memory>
+
+#include "motiongraph/v1/motiongraph.pb.h"
+#include "server/server_stats.h"
+#include "server/service_env.h"
+#include "server/stream_queue.h"
+
+namespace motiongraph::server {
+
+inline constexpr std::chrono::milliseconds kCancelPollInterval{5};
+// Frames per FrameChunk message: keeps messages near 100 KB.
+inline constexpr int kMaxFramesPerMessage = 120;
+
+using SynthesizeWriter =
+    grpc::ServerWriter<motiongraph::v1::SynthesizeResponse>;
+
+// Runs `job(queue)` on the pool, writing `header` first. The job must call
+// queue.BeginProducing() first and, if that returned true, queue.Finish()
+// last. Returns the call's status: RESOURCE_EXHAUSTED at the stream limit or
+// with a full pool, CANCELLED / DEADLINE_EXCEEDED when the client went away,
+// else the job's status. Fills the frames and stop latency of `call`.
+grpc::Status RunStream(const ServiceEnv& env, grpc::ServerContext* context,
+                       SynthesizeWriter* writer, CallScope& call,
+                       motiongraph::v1::SynthesizeResponse header,
+                       std::function<void(StreamQueue&)> job);
+
+}  // namespace motiongraph::server
+
+#endif  // MOTIONGRAPH_SERVER_STREAM_PUMP_H_

@@ -1,0 +1,74 @@
+// Bounded worker pool.
+#include "server/worker_pool.h"
+
+#include <algorithm>
+
+namespace motiongraph::server {
+
+WorkerPool::WorkerPool(int threads, int queue_bound)
+    : num_threads_(std::max(1, threads)),
+      queue_bound_(std::max(0, queue_bound)) {
+  threads_.reserve(num_threads_);
+  for (int i = 0; i < num_threads_; ++i) {
+    threads_.emplace_back([this] { Loop(); });
+  }
+}
+
+WorkerPool::~WorkerPool() { Stop(); }
+
+bool WorkerPool::TrySubmit(std::function<void()> task) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (stopping_) return false;
+    // Workers not running a task will take queued tasks at once (even those
+    // still starting up), so they count as room.
+    const int free_workers = num_threads_ - busy_;
+    const int room = queue_bound_ + free_workers;
+    if (static_cast<int>(queue_.size()) >= room) return false;
+    queue_.push_back(std::move(task));
+  }
+  cv_.notify_one();
+  return true;
+}
+
+void WorkerPool::Stop() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (stopping_ && threads_.empty()) return;
+    stopping_ = true;
+  }
+  cv_.notify_all();
+  for (std::thread& t : threads_) {
+    if (t.joinable()) t.join();
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  threads_.clear();
+}
+
+int WorkerPool::busy() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return busy_;
+}
+
+int WorkerPool::queued() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return static_cast<int>(queue_.size());
+}
+
+void WorkerPool::Loop() {
+  std::unique_lock<std::mutex> lock(mu_);
+  while (true) {
+    cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+    if (queue_.empty()) return;  // Stopping and nothing left to run.
+    std::function<void()> task = std::move(queue_.front());
+    queue_.pop_front();
+    ++busy_;
+    lock.unlock();
+    task();
+    task = nullptr;  // Release captured state outside the lock.
+    lock.lock();
+    --busy_;
+  }
+}
+
+}  // namespace motiongraph::server

@@ -1,0 +1,194 @@
+// Integration: start-up (health while loading, graph cache, defaults), load
+// and flag failures, and graceful shutdown on SIGTERM/SIGINT.
+#include <signal.h>
+
+#include <filesystem>
+#include <thread>
+
+#include "absl/strings/match.h"
+#include "tests/server/server_fixture.h"
+#include "tests/util/test_util.h"
+
+namespace motiongraph::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+int CountCacheFiles(const std::string& dir, const std::string& name) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string f = e.path().filename().string();
+    n += absl::StartsWith(f, name + "-") && absl::EndsWith(f, ".mgraph");
+  }
+  return n;
+}
+
+class LifecycleTest : public ServerTest {};
+
+TEST_F(LifecycleTest, HealthIsNotServingWhileLoadingThenServing) {
+  ScratchDir cache("fresh-cache");
+  auto started = ServerProcess::Start(
+      {"--data", DataDir(), "--build", "fresh=16:16_1[1-6]@30", "--cache-dir",
+       cache.path()},
+      /*wait_serving=*/false);
+  ASSERT_TRUE(started.ok()) << started.status();
+  server_ = *std::move(started);
+  channel_ = MakeChannel(server_->address());
+  stub_ = MakeStub(channel_);
+  // The port file appears before the graph is built.
+  EXPECT_EQ(HealthStatus(channel_), kNotServing);
+  EXPECT_EQ(HealthStatus(channel_, "motiongraph.v1.MotionGraphService"),
+            kNotServing);
+  auto context = MakeContext();
+  v1::ListGraphsResponse list;
+  const grpc::Status loading = stub_->ListGraphs(context.get(), {}, &list);
+  EXPECT_EQ(loading.error_code(), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_THAT(loading.error_message(), ::testing::HasSubstr("still loading"));
+
+  ASSERT_TRUE(server_->WaitServing(std::chrono::seconds(60)).ok());
+  EXPECT_EQ(HealthStatus(channel_, "motiongraph.v1.MotionGraphService"),
+            kServing);
+  auto context2 = MakeContext();
+  ASSERT_TRUE(stub_->ListGraphs(context2.get(), {}, &list).ok());
+  ASSERT_EQ(list.graphs_size(), 1);
+  EXPECT_EQ(list.graphs(0).name(), "fresh");
+  const std::string log = server_->Log();
+  EXPECT_THAT(log, ::testing::HasSubstr("graph fresh: building: distance map"));
+  EXPECT_THAT(log, ::testing::HasSubstr("SERVING 1 graph(s): fresh"));
+  EXPECT_EQ(CountCacheFiles(cache.path(), "fresh"), 1);
+}
+
+TEST_F(LifecycleTest, NextStartLoadsTheCacheAndAChangedInputRebuilds) {
+  ScratchDir data("data"), cache("cache");
+  const fs::path subject = fs::path(data.path()) / "16";
+  fs::create_directories(subject);
+  for (const char* f : {"16.asf", "16_15.amc", "16_16.amc", "16_21.amc"}) {
+    fs::copy_file(DataPath(std::string("16/") + f), subject / f);
+  }
+  const std::vector<std::string> args = {"--data",      data.path(),
+                                         "--build",     "walks=16:*@30",
+                                         "--cache-dir", cache.path()};
+  auto start_and_stop = [&]() -> std::string {
+    auto s = ServerProcess::Start(args);
+    EXPECT_TRUE(s.ok()) << s.status();
+    if (!s.ok()) return "";
+    (*s)->Signal(SIGTERM);
+    EXPECT_EQ((*s)->WaitExit(std::chrono::seconds(20)).value_or(-1), 0);
+    return (*s)->Log();
+  };
+  std::string log = start_and_stop();
+  EXPECT_THAT(log, ::testing::HasSubstr("graph walks: building from 3 clips"));
+  log = start_and_stop();
+  EXPECT_THAT(log, ::testing::HasSubstr("graph walks: loaded cache"));
+  EXPECT_THAT(log, ::testing::Not(::testing::HasSubstr("building from")));
+  fs::copy_file(DataPath("16/16_22.amc"), subject / "16_22.amc");
+  log = start_and_stop();
+  EXPECT_THAT(log, ::testing::HasSubstr("graph walks: building from 4 clips"));
+  EXPECT_THAT(log, ::testing::HasSubstr("removed stale cache entry"));
+  EXPECT_EQ(CountCacheFiles(cache.path(), "walks"), 1);
+}
+
+// No flags at all: $MOTIONGRAPH_DATA, the walk-run graph, the XDG cache.
+TEST_F(LifecycleTest, DefaultsBuildWalkRunIntoTheXdgCacheAndReuseIt) {
+  ScratchDir xdg("xdg");
+  const ServerProcess::Env env = {{"XDG_CACHE_HOME", xdg.path()},
+                                  {"MOTIONGRAPH_DATA", DataDir()}};
+  for (int run = 0; run < 2; ++run) {
+    auto s = ServerProcess::Start({}, true, env);
+    ASSERT_TRUE(s.ok()) << s.status();
+    auto stub = MakeStub(MakeChannel((*s)->address()));
+    auto context = MakeContext();
+    v1::ListGraphsResponse list;
+    ASSERT_TRUE(stub->ListGraphs(context.get(), {}, &list).ok());
+    ASSERT_EQ(list.graphs_size(), 1);
+    EXPECT_EQ(list.graphs(0).name(), "walk-run");
+    EXPECT_EQ(list.graphs(0).clips(), 48);
+    EXPECT_DOUBLE_EQ(list.graphs(0).frame_rate_hz(), 30);
+    (*s)->Signal(SIGINT);
+    EXPECT_EQ((*s)->WaitExit(std::chrono::seconds(20)).value_or(-1), 0);
+    const std::string log = (*s)->Log();
+    EXPECT_THAT(
+        log, ::testing::HasSubstr(run == 0 ? "graph walk-run: building"
+                                           : "graph walk-run: loaded cache"));
+    EXPECT_THAT(log, ::testing::HasSubstr("received SIGINT"));
+  }
+  EXPECT_EQ(CountCacheFiles(xdg.path() + "/motiongraph", "walk-run"), 1);
+}
+
+TEST_F(LifecycleTest, SigtermLetsAnInFlightStreamFinishAndExitsZero) {
+  StartServer({"--drain-timeout-s", "60"});
+  v1::SynthesizeRequest request = LineRequest(15);
+  request.mutable_search()->set_horizon_s(3);
+  bool signalled = false;
+  int health_during_drain = kServing;
+  const StreamResult r = Synthesize(
+      *stub_, request, std::chrono::seconds(60),
+      [&](grpc::ClientContext&, const StreamResult&) {
+        if (!signalled) {
+          signalled = true;
+          server_->Signal(SIGTERM);
+          std::this_thread::sleep_for(std::chrono::milliseconds(50));
+          health_during_drain = HealthStatus(MakeChannel(server_->address()));
+        }
+        return true;
+      });
+  ASSERT_TRUE(signalled);
+  EXPECT_TRUE(r.status.ok()) << r.status.error_message();
+  ASSERT_TRUE(r.summary.has_value());
+  EXPECT_EQ(r.frames, r.summary->frames());
+  EXPECT_NE(health_during_drain, kServing);
+  EXPECT_EQ(server_->WaitExit(std::chrono::seconds(30)).value_or(-1), 0);
+  const std::string log = server_->Log();
+  EXPECT_THAT(log, ::testing::HasSubstr("received SIGTERM"));
+  EXPECT_THAT(log,
+              ::testing::HasSubstr("draining: health NOT_SERVING, 1 active"));
+  EXPECT_THAT(log,
+              ::testing::HasSubstr("method=Synthesize graph=test code=OK"));
+}
+
+TEST_F(LifecycleTest, SigtermCancelsStreamsStillRunningAtTheDrainDeadline) {
+  StartServer({"--drain-timeout-s", "0.5"});
+  v1::SynthesizeRequest request = LineRequest(100);
+  request.mutable_search()->set_horizon_s(3);
+  std::chrono::steady_clock::time_point signalled_at;
+  bool signalled = false;
+  const StreamResult r =
+      Synthesize(*stub_, request, std::chrono::seconds(60),
+                 [&](grpc::ClientContext&, const StreamResult&) {
+                   if (!signalled) {
+                     signalled = true;
+                     signalled_at = std::chrono::steady_clock::now();
+                     server_->Signal(SIGTERM);
+                   }
+                   return true;
+                 });
+  EXPECT_FALSE(r.status.ok());
+  EXPECT_FALSE(r.summary.has_value());
+  EXPECT_EQ(server_->WaitExit(std::chrono::seconds(10)).value_or(-1), 0);
+  EXPECT_LT(SecondsSince(signalled_at), 3.0);
+  EXPECT_THAT(
+      server_->Log(),
+      ::testing::HasSubstr("method=Synthesize graph=test code=CANCELLED"));
+}
+
+TEST_F(LifecycleTest, LoadFailuresAndBadFlagsExitNonZero) {
+  auto missing = ServerProcess::Start(
+      {"--data", DataDir(), "--build", "bad=no-such-dir:*@30"});
+  ASSERT_FALSE(missing.ok());
+  EXPECT_THAT(missing.status().message(), ::testing::HasSubstr("code 1"));
+  EXPECT_THAT(missing.status().message(),
+              ::testing::HasSubstr("cannot load graphs"));
+
+  auto bad_flag = ServerProcess::Start({"--max-streams", "0"});
+  ASSERT_FALSE(bad_flag.ok());
+  EXPECT_THAT(bad_flag.status().message(), ::testing::HasSubstr("code 2"));
+  EXPECT_THAT(bad_flag.status().message(),
+              ::testing::HasSubstr("--max-streams 0 must be at least 1"));
+
+  auto bad_spec = ServerProcess::Start({"--build", "no-equals-sign"});
+  ASSERT_FALSE(bad_spec.ok());
+  EXPECT_THAT(bad_spec.status().message(), ::testing::HasSubstr("code 2"));
+}
+
+}  // namespace
+}  // namespace motiongraph::testing

@@ -1,0 +1,131 @@
+// Validity tests of request checks: one block per malformed variant, each
+// asserting the exact code and a message fragment naming the field.
+#include "server/request_validation.h"
+
+#include <limits>
+
+#include "common/graph_build.h"
+#include "tests/util/synthetic_graph.h"
+#include "tests/util/test_util.h"
+
+namespace motiongraph::server {
+namespace {
+
+namespace v1 = motiongraph::v1;
+using absl::StatusCode;
+
+class RequestValidationTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto db = testing::RandomDatabase(3, 4, 40);
+    ASSERT_NE(db, nullptr);
+    GraphBuildOptions o;
+    o.window_s = 0.3;
+    o.accept = AcceptRule::kBestFraction;
+    o.keep_fraction = 0.35;
+    auto built = BuildMotionGraph(*db, {}, o);
+    ASSERT_TRUE(built.ok()) << built.status();
+    graph_ = MakeLoadedGraph("g", "test", std::move(built->graph));
+    limits_.max_path_points = 50;
+    limits_.max_path_length_m = 40;
+    limits_.max_motion_s = 60;
+    limits_.max_frames = 300;  // 30 s at the graph's 10 Hz.
+  }
+
+  v1::SynthesizeRequest Line(double length) const {
+    v1::SynthesizeRequest r;
+    r.set_graph("g");
+    r.add_path();
+    r.add_path()->set_z_m(length);
+    return r;
+  }
+
+  std::shared_ptr<const LoadedGraph> graph_;
+  ServerLimits limits_;
+};
+
+TEST_F(RequestValidationTest, AcceptsAndFillsDefaults) {
+  ASSERT_OK_AND_ASSIGN(SynthesisPlan p,
+                       PlanSynthesis(Line(10), *graph_, limits_));
+  EXPECT_EQ(p.search.horizon_s, 2.0);
+  EXPECT_EQ(p.search.keep_ratio, 0.5);
+  EXPECT_EQ(p.path.spacing_m(), 0.01);
+  // The search cap is the server's when the path's own is larger.
+  EXPECT_DOUBLE_EQ(p.search.max_motion_s, 30.0);
+}
+
+TEST_F(RequestValidationTest, RejectsMalformedPaths) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  v1::SynthesizeRequest r = Line(10);
+  r.mutable_path(1)->set_x_m(nan);
+  EXPECT_STATUS(PlanSynthesis(r, *graph_, limits_),
+                StatusCode::kInvalidArgument, "path[1].x_m is not finite");
+  r = Line(10);
+  r.clear_path();
+  EXPECT_STATUS(PlanSynthesis(r, *graph_, limits_),
+                StatusCode::kInvalidArgument, "path is empty");
+  r = Line(0);
+  EXPECT_STATUS(PlanSynthesis(r, *graph_, limits_),
+                StatusCode::kInvalidArgument, "path is degenerate");
+  r = Line(41);
+  EXPECT_STATUS(PlanSynthesis(r, *graph_, limits_),
+                StatusCode::kInvalidArgument,
+                "path is 41 m long; this server accepts at most 40 m");
+  r = Line(10);
+  for (int i = 0; i < 49; ++i) r.add_path()->set_z_m(10 + 0.1 * i);
+  EXPECT_STATUS(PlanSynthesis(r, *graph_, limits_),
+                StatusCode::kInvalidArgument,
+                "path has 51 points; this server accepts at most 50");
+}
+
+TEST_F(RequestValidationTest, RejectsOptionsOutOfRange) {
+  v1::SynthesizeRequest r = Line(10);
+  r.mutable_search()->set_keep_ratio(1.5);
+  EXPECT_STATUS(PlanSynthesis(r, *graph_, limits_),
+                StatusCode::kInvalidArgument,
+                "search.keep_ratio 1.5 is not in (0, 1]");
+  r = Line(10);
+  r.mutable_search()->set_horizon_s(std::numeric_limits<double>::infinity());
+  EXPECT_STATUS(PlanSynthesis(r, *graph_, limits_),
+                StatusCode::kInvalidArgument,
+                "search.horizon_s inf is not in (0, 4] s");
+  r = Line(10);
+  r.mutable_search()->set_horizon_s(4.5);
+  EXPECT_STATUS(PlanSynthesis(r, *graph_, limits_),
+                StatusCode::kResourceExhausted, "--max-horizon-s");
+  r = Line(10);
+  r.set_path_spacing_m(0.0001);
+  EXPECT_STATUS(PlanSynthesis(r, *graph_, limits_),
+                StatusCode::kInvalidArgument,
+                "path_spacing_m 0.0001 is not in [0.001, 1] m");
+  r = Line(10);
+  r.set_client_tag("tab\there");
+  EXPECT_STATUS(PlanSynthesis(r, *graph_, limits_),
+                StatusCode::kInvalidArgument,
+                "client_tag character 3 is not printable");
+}
+
+TEST_F(RequestValidationTest, MotionLimits) {
+  // 40 m at the synthetic graph's top speed (< 1.5 m/s) needs > 26 s; allow
+  // only 20 s.
+  limits_.max_motion_s = 20;
+  EXPECT_STATUS(PlanSynthesis(Line(40), *graph_, limits_),
+                StatusCode::kResourceExhausted, "s of motion at the top speed");
+  v1::RandomWalkRequest w;
+  w.set_graph("g");
+  w.set_seconds(25);
+  EXPECT_STATUS(PlanRandomWalk(w, *graph_, limits_),
+                StatusCode::kResourceExhausted,
+                "seconds 25 exceeds this server's limit of 20 s");
+  w.set_seconds(-1);
+  EXPECT_STATUS(PlanRandomWalk(w, *graph_, limits_),
+                StatusCode::kInvalidArgument, "seconds -1 is not in (0, 20]");
+  w.set_seconds(2.05);
+  ASSERT_OK_AND_ASSIGN(RandomWalkPlan p, PlanRandomWalk(w, *graph_, limits_));
+  EXPECT_EQ(p.frames, 21);  // ceil(2.05 s x 10 Hz)
+  EXPECT_STATUS(ValidateGraphField(""), StatusCode::kInvalidArgument,
+                "graph is empty");
+}
+
+}  // namespace
+}  // namespace motiongraph::server

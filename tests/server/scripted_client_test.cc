@@ -1,0 +1,153 @@
+// Integration: the README's scripted clients, run exactly as documented
+// against a server with the default walk-run graph: the Python example
+// client (its BVH must load back with the C++ reader and match the server's
+// global positions) and `buf curl` through server reflection.
+#include <cstdio>
+#include <filesystem>
+
+#include "absl/strings/str_cat.h"
+#include "common/bvh_reader.h"
+#include "common/kinematics.h"
+#include "tests/server/server_fixture.h"
+#include "tests/util/test_util.h"
+
+namespace motiongraph::testing {
+namespace {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+CommandResult RunCommand(const std::string& command) {
+  CommandResult r;
+  std::FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buffer[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0) {
+    r.output.append(buffer, n);
+  }
+  const int status = ::pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class ScriptedClientTest : public ServerTest {
+ protected:
+  // The out-of-the-box graph, cached beside the test graph.
+  void StartDefaultServer() {
+    auto s =
+        ServerProcess::Start({"--data", DataDir(), "--cache-dir",
+                              std::string(MG_TEST_BUILD_DIR) + "/graph-cache"});
+    ASSERT_TRUE(s.ok()) << s.status();
+    server_ = *std::move(s);
+    channel_ = MakeChannel(server_->address());
+    stub_ = MakeStub(channel_);
+  }
+
+  // The README's command line, run from the repository root.
+  CommandResult Python(const std::string& args) {
+    return RunCommand(absl::StrCat(
+        "cd ", MG_SOURCE_DIR, " && MOTIONGRAPH_PYTHON_STUBS=", MG_PYTHON_STUBS,
+        " /usr/bin/python3 client/python/motiongraph_client.py"
+        " --server ",
+        server_->address(), " ", args));
+  }
+};
+
+TEST_F(ScriptedClientTest, PythonClientListsAndWritesACircleBvh) {
+  StartDefaultServer();
+  const CommandResult list = Python("list");
+  ASSERT_EQ(list.exit_code, 0) << list.output;
+  EXPECT_THAT(list.output,
+              ::testing::HasSubstr("walk-run: skeleton 16, 30 Hz, 48 clips"));
+
+  ScratchDir dir("python");
+  const CommandResult circle =
+      Python("circle --radius 1.41 --out " + dir.File("circle.bvh"));
+  ASSERT_EQ(circle.exit_code, 0) << circle.output;
+  EXPECT_THAT(circle.output, ::testing::HasSubstr("reached the end"));
+
+  ASSERT_OK_AND_ASSIGN(BvhData bvh, ReadBvhFile(dir.File("circle.bvh")));
+  // The same request from C++, with the server's global positions.
+  v1::SynthesizeRequest request = CircleRequest(1.41, "walk-run");
+  request.set_include_global_positions(true);
+  const StreamResult r = Synthesize(*stub_, request);
+  ASSERT_TRUE(r.status.ok()) << r.status.error_message();
+  ASSERT_EQ(bvh.clip.num_frames(), r.frames);
+  EXPECT_NEAR(bvh.clip.frame_rate_hz, 30.0, 1e-6);
+  const Skeleton& s = bvh.skeleton;
+  // Match joints by name (the BVH may add "<joint>_end" sites).
+  std::vector<int> bvh_joint;
+  for (const v1::Joint& j : r.header->skeleton().joints()) {
+    bvh_joint.push_back(s.FindJoint(j.name()));
+  }
+  std::vector<glm::vec3> positions(static_cast<std::size_t>(r.frames) *
+                                   s.num_joints());
+  ForwardKinematicsClip(s, bvh.clip, positions);
+  float worst = 0;
+  int frame = 0, matched = 0;
+  for (const v1::FrameChunk& c : r.chunks) {
+    for (const v1::Frame& f : c.frames()) {
+      for (std::size_t j = 0; j < bvh_joint.size(); ++j) {
+        if (bvh_joint[j] < 0) continue;
+        ++matched;
+        const float* p = f.global_positions_m().data() + 3 * j;
+        const glm::vec3 got =
+            positions[static_cast<std::size_t>(frame) * s.num_joints() +
+                      bvh_joint[j]];
+        worst = std::max(worst, glm::length(got - glm::vec3(p[0], p[1], p[2])));
+      }
+      ++frame;
+    }
+  }
+  EXPECT_GE(matched, 31 * r.frames);  // Every rotated joint at least.
+  std::cout << "[server] python BVH vs server global positions: " << r.frames
+            << " frames, largest difference " << worst << " m\n";
+  EXPECT_LT(worst, 1e-3f);
+}
+
+// `npm install @bufbuild/buf` into the build tree (offline from npm's cache
+// here); fails, never skips, when npm is missing.
+TEST_F(ScriptedClientTest, BufCurlReadmeLinesWork) {
+  const std::string prefix = std::string(MG_TEST_BUILD_DIR) + "/npm";
+  const std::string buf = prefix + "/node_modules/.bin/buf";
+  if (!std::filesystem::exists(buf)) {
+    ASSERT_EQ(RunCommand("command -v npm").exit_code, 0)
+        << "npm is not installed: it is needed to install buf for this test "
+           "(apt-get install npm)";
+    const CommandResult install = RunCommand(
+        absl::StrCat("npm install --prefix ", prefix,
+                     " --no-audit --no-fund --loglevel=error @bufbuild/buf"));
+    ASSERT_EQ(install.exit_code, 0) << install.output;
+  }
+  StartDefaultServer();
+  const std::string url = "http://" + server_->address();
+  const CommandResult list = RunCommand(
+      absl::StrCat(buf, " curl --protocol grpc --http2-prior-knowledge ", url,
+                   "/motiongraph.v1.MotionGraphService/ListGraphs -d '{}'"));
+  ASSERT_EQ(list.exit_code, 0) << list.output;
+  EXPECT_THAT(list.output, ::testing::HasSubstr("\"name\": \"walk-run\""));
+  const CommandResult services = RunCommand(absl::StrCat(
+      buf, " curl --protocol grpc --http2-prior-knowledge --list-services ",
+      url));
+  ASSERT_EQ(services.exit_code, 0) << services.output;
+  EXPECT_THAT(services.output,
+              ::testing::HasSubstr("motiongraph.v1.MotionGraphService"));
+  const CommandResult health = RunCommand(absl::StrCat(
+      buf, " curl --schema /usr/share/grpc-proto/grpc/health/v1/health.proto",
+      " --protocol grpc --http2-prior-knowledge ", url,
+      "/grpc.health.v1.Health/Check -d '{}'"));
+  ASSERT_EQ(health.exit_code, 0) << health.output;
+  EXPECT_THAT(health.output, ::testing::HasSubstr("\"status\": \"SERVING\""));
+  const CommandResult walk = RunCommand(absl::StrCat(
+      buf, " curl --protocol grpc --http2-prior-knowledge ", url,
+      "/motiongraph.v1.MotionGraphService/RandomWalk",
+      " -d '{\"graph\": \"walk-run\", \"seconds\": 1, \"seed\": 3}'"));
+  ASSERT_EQ(walk.exit_code, 0) << walk.output;
+  EXPECT_THAT(walk.output, ::testing::HasSubstr("\"frames\": 30"));
+}
+
+}  // namespace
+}  // namespace motiongraph::testing

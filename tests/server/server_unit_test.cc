@@ -1,0 +1,213 @@
+// Unit tests of motiongraph_server pieces in process: worker pool, stream
+// queue, status conversion, build specs, names, tokens, frame encoding.
+#include <atomic>
+#include <thread>
+
+#include "common/graph_build.h"
+#include "common/walk.h"
+#include "server/auth.h"
+#include "server/frame_encoder.h"
+#include "server/graph_loader.h"
+#include "server/graph_registry.h"
+#include "server/proto_convert.h"
+#include "server/status_convert.h"
+#include "server/stream_queue.h"
+#include "server/worker_pool.h"
+#include "tests/util/synthetic_graph.h"
+#include "tests/util/test_util.h"
+
+namespace motiongraph::server {
+namespace {
+
+using std::chrono::milliseconds;
+
+TEST(WorkerPoolTest, RefusesAtOnceWhenWorkersAndQueueAreFull) {
+  std::atomic<bool> release{false};
+  std::atomic<int> ran{0};
+  WorkerPool pool(2, 1);
+  // Release the blockers even when an assertion returns early.
+  struct Release {
+    std::atomic<bool>& flag;
+    ~Release() { flag = true; }
+  } release_on_exit{release};
+  auto blocker = [&] {
+    while (!release.load()) std::this_thread::sleep_for(milliseconds(1));
+    ++ran;
+  };
+  ASSERT_TRUE(pool.TrySubmit(blocker));
+  ASSERT_TRUE(pool.TrySubmit(blocker));
+  while (pool.busy() < 2) std::this_thread::sleep_for(milliseconds(1));
+  EXPECT_TRUE(pool.TrySubmit(blocker));  // The one queue slot.
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(pool.TrySubmit(blocker));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, milliseconds(50));
+  EXPECT_EQ(pool.queued(), 1);
+  release = true;
+  pool.Stop();  // Runs everything accepted.
+  EXPECT_EQ(ran.load(), 3);
+  EXPECT_FALSE(pool.TrySubmit([] {}));
+}
+
+TEST(StreamQueueTest, PushBlocksWhenFullAndCloseReleasesTheProducer) {
+  StreamQueue q(2);
+  ASSERT_TRUE(q.BeginProducing());
+  std::atomic<int> pushed{0};
+  std::atomic<bool> last_push_failed{false};
+  std::thread producer([&] {
+    for (int i = 0; i < 5; ++i) {
+      if (!q.Push({})) {
+        last_push_failed = true;
+        break;
+      }
+      ++pushed;
+    }
+    q.Finish(absl::CancelledError("closed"));
+  });
+  while (pushed.load() < 2) std::this_thread::sleep_for(milliseconds(1));
+  std::this_thread::sleep_for(milliseconds(20));
+  EXPECT_EQ(pushed.load(), 2);  // Backpressure: the third Push waits.
+  EXPECT_FALSE(q.cancel_flag()->load());
+  q.Close();
+  EXPECT_TRUE(q.cancel_flag()->load());
+  EXPECT_GE(q.WaitForProducer(), 0.0);
+  producer.join();
+  EXPECT_TRUE(last_push_failed.load());
+  EXPECT_EQ(q.status().code(), absl::StatusCode::kCancelled);
+}
+
+TEST(StreamQueueTest, DeliversInOrderThenFinished) {
+  StreamQueue q(1);
+  ASSERT_TRUE(q.BeginProducing());
+  std::thread producer([&] {
+    for (int i = 0; i < 3; ++i) {
+      motiongraph::v1::SynthesizeResponse m;
+      m.mutable_chunk()->set_first_frame(i);
+      ASSERT_TRUE(q.Push(std::move(m)));
+    }
+    q.Finish(absl::OkStatus());
+  });
+  motiongraph::v1::SynthesizeResponse m;
+  std::vector<int> got;
+  while (true) {
+    const auto r = q.Pop(&m, milliseconds(100));
+    if (r == StreamQueue::PopResult::kFinished) break;
+    if (r == StreamQueue::PopResult::kMessage)
+      got.push_back(m.chunk().first_frame());
+  }
+  producer.join();
+  EXPECT_EQ(got, (std::vector<int>{0, 1, 2}));
+  EXPECT_TRUE(q.status().ok());
+  EXPECT_EQ(q.Pop(&m, milliseconds(1)), StreamQueue::PopResult::kFinished);
+}
+
+TEST(StreamQueueTest, ClosedBeforeStartNeverStarts) {
+  StreamQueue q(1);
+  q.Close();
+  EXPECT_FALSE(q.BeginProducing());
+  EXPECT_EQ(q.WaitForProducer(), 0.0);  // Returns at once.
+}
+
+TEST(StatusConvertTest, KeepsCodeAndMessage) {
+  EXPECT_TRUE(ToGrpcStatus(absl::OkStatus()).ok());
+  const grpc::Status s = ToGrpcStatus(absl::NotFoundError("graph 'x'"));
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(s.error_message(), "graph 'x'");
+  EXPECT_EQ(ToGrpcStatus(absl::ResourceExhaustedError("")).error_code(),
+            grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_EQ(ToGrpcStatus(absl::UnauthenticatedError("")).error_code(),
+            grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_EQ(StatusCodeName(grpc::StatusCode::DEADLINE_EXCEEDED),
+            "DEADLINE_EXCEEDED");
+}
+
+TEST(GraphBuildSpecTest, ParsesAndFormats) {
+  ASSERT_OK_AND_ASSIGN(
+      GraphBuildSpec s,
+      ParseGraphBuildSpec("walk-run=16:16_1[1-9],16_[2-5][0-9]@30"));
+  EXPECT_EQ(s.name, "walk-run");
+  EXPECT_EQ(s.subdir, "16");
+  EXPECT_EQ(s.clip_glob, "16_1[1-9],16_[2-5][0-9]");
+  EXPECT_EQ(s.fps, 30);
+  EXPECT_EQ(FormatGraphBuildSpec(s), "walk-run=16:16_1[1-9],16_[2-5][0-9]@30");
+  EXPECT_EQ(FormatGraphBuildSpec(DefaultGraphBuildSpec()),
+            FormatGraphBuildSpec(s));
+  ASSERT_OK_AND_ASSIGN(GraphBuildSpec bare, ParseGraphBuildSpec("all=*"));
+  EXPECT_EQ(bare.subdir, "");
+  EXPECT_EQ(bare.fps, 30);
+  EXPECT_STATUS(ParseGraphBuildSpec("noequals"),
+                absl::StatusCode::kInvalidArgument,
+                "expected NAME=SUBDIR:GLOB@FPS");
+  EXPECT_STATUS(ParseGraphBuildSpec("bad name=*"),
+                absl::StatusCode::kInvalidArgument, "graph name 'bad name'");
+  EXPECT_STATUS(ParseGraphBuildSpec("a=16:*@fast"),
+                absl::StatusCode::kInvalidArgument, "frame rate 'fast'");
+}
+
+TEST(GraphNameTest, AcceptsPlainNamesOnly) {
+  EXPECT_TRUE(IsValidGraphName("walk-run"));
+  EXPECT_TRUE(IsValidGraphName("a.b_C-9"));
+  EXPECT_FALSE(IsValidGraphName(""));
+  EXPECT_FALSE(IsValidGraphName("a b"));
+  EXPECT_FALSE(IsValidGraphName("../x"));
+  EXPECT_FALSE(IsValidGraphName(std::string(65, 'a')));
+}
+
+TEST(BearerTokenAuthTest, RejectsShortOrSpacedTokens) {
+  EXPECT_TRUE(BearerTokenAuth::FromToken("0123456789abcdef").ok());
+  EXPECT_STATUS(BearerTokenAuth::FromToken("short"),
+                absl::StatusCode::kInvalidArgument, "expected 16 to 4096");
+  EXPECT_STATUS(BearerTokenAuth::FromToken("0123456789 abcdef"),
+                absl::StatusCode::kInvalidArgument, "without spaces");
+}
+
+absl::StatusOr<BuiltGraph> SmallGraph() {
+  auto db = testing::RandomDatabase(3, 4, 40);
+  if (db == nullptr) return absl::InternalError("synthetic database");
+  GraphBuildOptions o;
+  o.window_s = 0.3;
+  o.accept = AcceptRule::kBestFraction;
+  o.keep_fraction = 0.35;
+  return BuildMotionGraph(*db, {}, o);
+}
+
+// The streamed frames are exactly WalkToClip's, whatever the chunking.
+TEST(FrameEncoderTest, EncodesTheWalkAsWalkToClipDoes) {
+  ASSERT_OK_AND_ASSIGN(BuiltGraph built, SmallGraph());
+  ASSERT_OK_AND_ASSIGN(Walk walk, RandomWalk(built.graph, 6.0, 5));
+  const Clip reference = WalkToClip(built.graph, walk);
+  FrameEncoder encoder(built.graph, /*global_positions=*/true);
+  for (const PlacedEdge& e : walk.edges) encoder.Append({&e, 1});
+  ASSERT_EQ(encoder.num_frames(), reference.num_frames());
+  motiongraph::v1::FrameChunk chunk;
+  encoder.Encode(3, encoder.num_frames(), &chunk);
+  EXPECT_EQ(chunk.first_frame(), 3);
+  ASSERT_EQ(chunk.frames_size(), reference.num_frames() - 3);
+  for (int i = 0; i < chunk.frames_size(); ++i) {
+    const auto& f = chunk.frames(i);
+    const int frame = 3 + i;
+    EXPECT_VEC3_NEAR(glm::vec3(f.root_position_m(0), f.root_position_m(1),
+                               f.root_position_m(2)),
+                     reference.root_positions[frame], 0.0f);
+    const glm::quat q = reference.rotations(frame)[1];
+    EXPECT_EQ(f.local_rotations_wxyz(4), q.w);
+    EXPECT_EQ(f.local_rotations_wxyz(7), q.z);
+    EXPECT_EQ(f.global_positions_m_size(), 6);
+  }
+  // Floor arc length grows and matches the root track.
+  EXPECT_EQ(encoder.arc_m(0), 0.0);
+  EXPECT_GT(encoder.arc_m(encoder.num_frames() - 1), 1.0);
+}
+
+TEST(ProtoConvertTest, ThinsHeaderPathsToTenCentimetres) {
+  ASSERT_OK_AND_ASSIGN(
+      Path path,
+      Path::FromPolyline(std::vector<glm::dvec2>{{0, 0}, {0, 1.05}}, 0.01));
+  google::protobuf::RepeatedPtrField<motiongraph::v1::FloorPoint> out;
+  ThinnedPathToProto(path, &out);
+  ASSERT_EQ(out.size(), 12);  // 0, 0.1, ..., 1.0, and the end 1.05.
+  EXPECT_NEAR(out.Get(1).z_m(), 0.1, 1e-12);
+  EXPECT_NEAR(out.Get(11).z_m(), 1.05, 1e-12);
+}
+
+}  // namespace
+}  // namespace motiongraph::server
