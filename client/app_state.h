@@ -1,0 +1,144 @@
+// Everything the client knows, in one struct with a nested struct per panel
+// (house style §5). Panels read and edit it; the controller (app_controller.h)
+// applies network events and actions to it; the renderer draws from it. No GL,
+// no gRPC objects: it is unit-testable.
+//
+// Times are MonotonicSeconds(); lengths metres; screen positions framebuffer
+// pixels.
+#ifndef MOTIONGRAPH_CLIENT_APP_STATE_H_
+#define MOTIONGRAPH_CLIENT_APP_STATE_H_
+
+#include <cstdint>
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "client/body_model.h"
+#include "client/camera.h"
+#include "client/network.h"
+#include "client/path_editor.h"
+#include "client/playback_clock.h"
+#include "client/shortcuts.h"
+#include "client/stream_assembler.h"
+
+namespace motiongraph::client {
+
+enum class ConnectionStatus {
+  kDisconnected,  // Never connected, or the user disconnected.
+  kConnecting,    // An attempt is in flight.
+  kConnected,     // The last ListGraphs succeeded.
+  kUnreachable,   // The last attempt failed (down, refused, timed out); a retry
+                  // is scheduled.
+  kRejected,  // The server refused us (token, TLS, bad address): no retry until
+              // edited.
+};
+const char* ConnectionStatusName(ConnectionStatus status);
+
+enum class NoticeLevel { kInfo, kWarning, kError };
+struct Notice {
+  NoticeLevel level = NoticeLevel::kInfo;
+  std::string text;
+  double time_s = 0.0;  // When it was posted.
+};
+
+enum class FileDialogMode { kNone, kOpenPath, kSavePath, kExportMotion };
+
+struct AppState {
+  struct Connection {
+    ConnectionSettings settings;  // In use.
+    ConnectionSettings
+        edit;  // Being edited in the panel; applied by "Connect".
+    ConnectionStatus status = ConnectionStatus::kDisconnected;
+    absl::Status last_error;
+    std::vector<v1::GraphSummary> graphs;
+    std::uint64_t attempt_id =
+        0;  // The attempt whose answer we wait for (0: none).
+    std::uint64_t next_attempt_id = 1;
+    int failures = 0;  // Consecutive failed attempts.
+    double next_check_s =
+        0.0;  // Next retry (unreachable) or liveness check (connected).
+    double round_trip_ms = 0.0;
+    bool auto_reconnect = true;
+  } connection;
+
+  struct PathPanel {
+    PathEditor editor;
+    PathPreset preset = PathPreset::kCircle;
+    float preset_size_m[kNumPathPresets] =
+        {};            // Per preset; 0 = DefaultPresetSize().
+    std::string file;  // Last loaded or saved path file.
+  } path;
+
+  struct Synthesis {
+    std::string graph;  // Selected graph name ("" = first listed).
+    float horizon_s = 2.0f;
+    float keep_ratio = 0.5f;
+    float halt_radius_m = 0.3f;
+    float halt_min_fraction = 0.95f;
+    float path_spacing_m = 0.01f;
+    float walk_seconds = 12.0f;
+    int seed = 1;
+    bool random_walk = false;     // What the current/last stream is.
+    std::uint64_t stream_id = 0;  // The stream we listen to (0: none).
+    std::uint64_t next_stream_id = 1;
+    bool cancelling = false;
+    StreamAssembler stream;
+    BodyModel body;           // Rebuilt when a header arrives.
+    std::string export_file;  // Last export target.
+  } synthesis;
+
+  struct Playback {
+    PlaybackClock clock;
+  } playback;
+
+  struct View {
+    OrbitCamera camera;
+    Viewport viewport;  // Where the scene is drawn this frame.
+    // Width at the viewport's right under the metrics overlay.
+    float covered_right_px = 0.0f;
+    bool follow = false;  // Camera target tracks the character.
+    bool show_ui = true;
+    bool show_help = false;
+    bool show_metrics = true;
+    bool show_path = true;
+    bool show_trail = true;
+    bool show_shadows = true;
+    bool drawing = false;  // A left-button stroke is in progress.
+    bool has_cursor_floor = false;
+    glm::dvec2 cursor_floor{
+        0.0};  // Floor point under the mouse (when has_cursor_floor).
+  } view;
+
+  struct Render {
+    std::string shader_dir;
+    std::string
+        shader_error;  // Compile/link log of the last (re)load, "" if fine.
+    bool reload_requested = false;
+    float frame_ms = 0.0f;  // Median CPU time of recent frames (UI + scene).
+    float fps = 0.0f;
+    int frames_drawn = 0;
+    float ui_scale = 1.0f;
+    std::vector<float>
+        frame_ms_history;  // The last frames' times, oldest first.
+  } render;
+
+  struct Files {
+    FileDialogMode mode = FileDialogMode::kNone;
+    std::string directory;  // Shown in the dialog.
+    std::string name;       // File name being typed.
+    std::string error;
+  } files;
+
+  std::deque<Notice> notices;           // Newest last; old ones expire.
+  std::vector<Action> pending_actions;  // Requested by panels this frame.
+  bool quit_requested = false;
+  double now_s = 0.0;
+};
+
+// Posts a notice (kept for a few seconds, at most a handful at a time).
+void PostNotice(AppState& state, NoticeLevel level, std::string text);
+
+}  // namespace motiongraph::client
+
+#endif  // MOTIONGRAPH_CLIENT_APP_STATE_H_

@@ -1,0 +1,128 @@
+// Headless sequencing and the sidecar JSON.
+#include "client/headless.h"
+
+#include <span>
+
+#include "client/app_controller.h"
+#include "client/options.h"
+#include "common/json.h"
+
+namespace motiongraph::client {
+
+bool HeadlessDirector::Finish(int exit_code, int settle_frames) {
+  if (settle_ < 0) {
+    exit_code_ = exit_code;
+    settle_ = settle_frames;
+  }
+  return false;
+}
+
+bool HeadlessDirector::BeforeFrame(AppState& state, NetworkPort& net) {
+  if (done_) return false;
+  if (settle_ >= 0) {
+    if (settle_-- > 0) return false;
+    done_ = true;
+    return true;
+  }
+  if (state.now_s - start_s_ > plan_.timeout_s) return Finish(kExitTimeout, 1);
+  const ConnectionStatus status = state.connection.status;
+  if (!started_) {
+    if (status == ConnectionStatus::kUnreachable ||
+        status == ConnectionStatus::kRejected) {
+      state.connection.auto_reconnect =
+          false;  // Show the error as it is; do not retry.
+      return Finish(kExitUnreachable, kErrorFrames);
+    }
+    if (status != ConnectionStatus::kConnected ||
+        state.connection.graphs.empty())
+      return false;
+    const absl::Status s =
+        plan_.random_walk ? StartRandomWalk(state, net) : Generate(state, net);
+    if (!s.ok()) return Finish(kExitUsage, kErrorFrames);
+    started_ = true;
+    return false;
+  }
+  const StreamAssembler& stream = state.synthesis.stream;
+  if (stream.phase() == StreamPhase::kFailed)
+    return Finish(kExitStreamFailed, kErrorFrames);
+  const PlaybackClock& clock = state.playback.clock;
+  // A frame counts when the clock moved (or cannot move any more because the
+  // motion ended).
+  if (stream.frames() > 0 && (!clock.buffering() || stream.ended())) ++played_;
+  const bool enough =
+      played_ >= plan_.frames || (stream.ended() && !clock.playing());
+  if (!enough || (plan_.wait_summary && !stream.ended())) return false;
+  if (stream.phase() == StreamPhase::kIncomplete) {
+    // Keep what arrived on screen, but say it was not the whole motion.
+    const bool lost = stream.status().code() == absl::StatusCode::kUnavailable;
+    return Finish(lost ? kExitUnreachable : kExitStreamFailed, 1);
+  }
+  return Finish(kExitOk, 1);
+}
+
+namespace {
+
+void Points(JsonWriter& json, const char* key, std::span<const glm::vec3> world,
+            const SceneFrame& frame, const std::vector<ScreenRect>& windows) {
+  json.Key(key).BeginArray();
+  for (const glm::vec3& w : world) {
+    const auto p = ProjectToScreen(frame.view_projection, frame.viewport, w);
+    if (!p) continue;
+    bool visible = frame.viewport.Contains(*p);
+    for (const ScreenRect& r : windows) {
+      if (p->x >= r.x && p->y >= r.y && p->x < r.x + r.width &&
+          p->y < r.y + r.height) {
+        visible = false;
+      }
+    }
+    json.BeginArray().Number(p->x).Number(p->y).Bool(visible).EndArray();
+  }
+  json.EndArray();
+}
+
+}  // namespace
+
+std::string SidecarJson(const AppState& state, const SceneFrame& frame,
+                        int fb_width, int fb_height,
+                        const std::vector<ScreenRect>& windows, int exit_code) {
+  const StreamAssembler& stream = state.synthesis.stream;
+  JsonWriter json(/*pretty=*/true);
+  json.BeginObject();
+  json.Key("framebuffer").BeginArray().Int(fb_width).Int(fb_height).EndArray();
+  json.Key("viewport")
+      .BeginArray()
+      .Number(frame.viewport.x)
+      .Number(frame.viewport.y)
+      .Number(frame.viewport.width)
+      .Number(frame.viewport.height)
+      .EndArray();
+  json.Key("exit_code").Int(exit_code);
+  json.Key("connection").String(ConnectionStatusName(state.connection.status));
+  json.Key("connection_error").String(state.connection.last_error.ToString());
+  json.Key("stream").String(StreamPhaseName(stream.phase()));
+  json.Key("stream_error")
+      .String(stream.status().ok() ? "" : stream.status().ToString());
+  json.Key("frames_received").Int(stream.frames());
+  json.Key("current_frame").Int(state.playback.clock.current_frame());
+  json.Key("time_s").Number(state.playback.clock.time_s());
+  json.Key("shader_error").String(state.render.shader_error);
+  json.Key("windows").BeginArray();
+  for (const ScreenRect& r : windows) {
+    json.BeginObject().Key("name").String(r.name);
+    json.Key("rect")
+        .BeginArray()
+        .Number(r.x)
+        .Number(r.y)
+        .Number(r.width)
+        .Number(r.height);
+    json.EndArray().EndObject();
+  }
+  json.EndArray();
+  Points(json, "path", frame.path_samples, frame, windows);
+  Points(json, "trail", frame.trail_samples, frame, windows);
+  Points(json, "skeleton", frame.skeleton_samples, frame, windows);
+  json.EndObject();
+  return json.str() + "\n";
+}
+
+}  // namespace motiongraph::client

@@ -1,0 +1,218 @@
+// The metrics overlay (top right of the 3D view) and the timeline (bottom bar).
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_format.h"
+#include "client/panels.h"
+#include "client/ui_style.h"
+
+namespace motiongraph::client {
+namespace {
+
+void Row(const char* name, const std::string& value,
+         const char* tooltip = nullptr) {
+  ImGui::TableNextRow();
+  ImGui::TableNextColumn();
+  ImGui::TextColored(kColorMuted, "%s", name);
+  if (tooltip != nullptr && ImGui::IsItemHovered())
+    ImGui::SetTooltip("%s", tooltip);
+  ImGui::TableNextColumn();
+  ImGui::PushFont(MonoFont());
+  ImGui::TextUnformatted(value.c_str());
+  ImGui::PopFont();
+}
+
+void ServerMetrics(const v1::StreamSummary& summary, bool random_walk) {
+  const v1::Metrics& m = summary.metrics();
+  if (!random_walk) {
+    Row("RMS deviation", absl::StrFormat("%.3f m", m.rms_deviation_m()),
+        "Root mean square distance between the root on the floor and the path "
+        "at the same arc "
+        "length");
+    Row("Max deviation", absl::StrFormat("%.3f m", m.max_deviation_m()));
+    Row("Path error",
+        absl::StrFormat("%.2f m2 (%.4f/frame)", m.total_path_error_m2(),
+                        m.mean_path_error_per_frame_m2()),
+        "The seed's Total Path Error: sum over frames of |r_f - P(s_f)|^2");
+  }
+  Row("Footslide",
+      absl::StrFormat("%.4f m/trans. frame",
+                      m.avg_footslide_per_transition_frame_m()),
+      "Average foot slide per transition frame while a foot is in contact");
+  Row("Slide/contact",
+      absl::StrFormat("%.4f m, skate %.1f%%", m.mean_slide_per_contact_m(),
+                      100.0 * m.skate_ratio()));
+  Row("Transitions", absl::StrFormat("%d (%d frames)", m.transitions_used(),
+                                     m.transition_frames()));
+  Row("Duration",
+      absl::StrFormat("%.2f s, %d frames", m.duration_s(), summary.frames()));
+  Row("Search CPU", absl::StrFormat("%.3f s (%.3f s per s)", m.search_cpu_s(),
+                                    m.search_cpu_s_per_motion_s()));
+  Row("First chunk",
+      absl::StrFormat("%.3f s CPU, %.3f s wall", m.first_chunk_cpu_s(),
+                      m.first_chunk_wall_s()),
+      "On the server: search CPU time and wall time until the first chunk was "
+      "sent");
+  Row("Expansions",
+      absl::StrFormat("%lld", static_cast<long long>(m.expansions())));
+  std::string flags =
+      summary.halted() ? "reached the end" : "did not reach the end";
+  if (summary.guard_fired()) flags += ", guard fired";
+  if (summary.motion_cap()) flags += ", motion cap";
+  Row("Outcome", random_walk ? std::string("random walk") : flags);
+  Row("Server time", absl::StrFormat("%.3f s", summary.server_wall_s()));
+}
+
+}  // namespace
+
+void DrawMetricsPanel(AppState& state, const UiLayout& layout) {
+  if (!state.view.show_metrics) return;
+  const StreamAssembler& stream = state.synthesis.stream;
+  const float margin = layout.margin;
+  const float width = layout.metrics_width;
+  ImGui::SetNextWindowPos(
+      ImVec2(layout.view_max.x - margin, layout.view_min.y + margin),
+      ImGuiCond_Always, ImVec2(1.0f, 0.0f));
+  ImGui::SetNextWindowSizeConstraints(ImVec2(width, 0.0f),
+                                      ImVec2(width, FLT_MAX));
+  ImGui::SetNextWindowBgAlpha(0.88f);
+  constexpr ImGuiWindowFlags kFlags =
+      ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+      ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
+      ImGuiWindowFlags_AlwaysAutoResize;
+  if (!ImGui::Begin("Metrics", &state.view.show_metrics, kFlags)) {
+    ImGui::End();
+    return;
+  }
+  constexpr ImGuiTableFlags kTable =
+      ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_RowBg;
+  if (ImGui::BeginTable("##metrics", 2, kTable)) {
+    ImGui::TableSetupColumn("name", ImGuiTableColumnFlags_WidthFixed);
+    ImGui::TableSetupColumn("value", ImGuiTableColumnFlags_WidthStretch);
+    if (stream.summary()) {
+      ServerMetrics(*stream.summary(), state.synthesis.random_walk);
+    } else if (stream.phase() == StreamPhase::kIdle) {
+      Row("Motion", "none yet: press Generate");
+    } else {
+      Row("Summary", stream.active() ? "when the search ends" : "not received");
+    }
+    const auto ttff = stream.time_to_first_frame_s();
+    Row("First frame",
+        ttff ? absl::StrFormat("%.3f s after the request", *ttff) : "-",
+        "Measured by this client: request sent to first frame received "
+        "(playback starts then)");
+    Row("Received", absl::StrFormat("%d frames in %d chunks", stream.frames(),
+                                    stream.chunks()));
+    if (stream.out_of_order_chunks() + stream.duplicate_chunks() > 0) {
+      Row("Reordered",
+          absl::StrFormat("%d early, %d repeated", stream.out_of_order_chunks(),
+                          stream.duplicate_chunks()));
+    }
+    Row("Render",
+        absl::StrFormat("%.2f ms/frame, %.0f fps", state.render.frame_ms,
+                        state.render.fps),
+        "CPU time to build and draw a frame (scene and panels), smoothed");
+    ImGui::EndTable();
+  }
+  const auto& history = stream.progress_history();
+  if (history.size() >= 2) {
+    std::vector<float> values;
+    for (const ProgressSample& s : history)
+      values.push_back(static_cast<float>(s.progress));
+    const std::string label = absl::StrFormat("search progress over %.2f s",
+                                              history.back().since_request_s);
+    ImGui::PlotLines("##progress", values.data(),
+                     static_cast<int>(values.size()), 0, label.c_str(), 0.0f,
+                     1.0f,
+                     ImVec2(ImGui::GetContentRegionAvail().x,
+                            42.0f * state.render.ui_scale));
+  }
+  ImGui::End();
+}
+
+void DrawTimeline(AppState& state, const UiLayout& layout) {
+  if (!state.view.show_ui) return;
+  PlaybackClock& clock = state.playback.clock;
+  const StreamAssembler& stream = state.synthesis.stream;
+  ImGui::SetNextWindowPos(
+      ImVec2(layout.sidebar_width, layout.display.y - layout.timeline_height));
+  ImGui::SetNextWindowSize(
+      ImVec2(layout.display.x - layout.sidebar_width, layout.timeline_height));
+  constexpr ImGuiWindowFlags kFlags =
+      ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize |
+      ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoScrollbar |
+      ImGuiWindowFlags_NoBringToFrontOnFocus;
+  ImGui::Begin("##timeline", nullptr, kFlags);
+  const bool has_motion = clock.available_frames() > 0;
+  ImGui::BeginDisabled(!has_motion);
+  const float button = ImGui::GetFrameHeight() * 1.6f;
+  ActionButton(state, "|<", Action::kRestart, "", ImVec2(button, 0));
+  ImGui::SameLine();
+  ActionButton(state, "<", Action::kStepBack, "", ImVec2(button, 0));
+  ImGui::SameLine();
+  ActionButton(state, clock.playing() ? "Pause" : "Play", Action::kPlayPause,
+               "", ImVec2(button * 2.2f, 0));
+  ImGui::SameLine();
+  ActionButton(state, ">", Action::kStepForward, "", ImVec2(button, 0));
+  ImGui::SameLine();
+  ActionButton(state, ">|", Action::kGoToEnd, "", ImVec2(button, 0));
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  // The scrub bar spans what has arrived; the search's progress shows how much
+  // more may come.
+  ImGui::SetNextItemWidth(-1.0f);
+  float t = static_cast<float>(clock.time_s());
+  const float end = static_cast<float>(clock.available_duration_s());
+  const std::string format =
+      has_motion
+          ? absl::StrFormat("%%.2f / %.2f s    frame %d / %d", end,
+                            clock.current_frame(), clock.available_frames())
+          : std::string("no motion");
+  ImGui::BeginDisabled(!has_motion);
+  if (ImGui::SliderFloat("##time", &t, 0.0f, std::max(end, 1e-3f),
+                         format.c_str())) {
+    clock.Scrub(t);
+    clock.Pause();
+  }
+  ImGui::EndDisabled();
+
+  // Second row: speed, loop, follow, and what the stream is doing.
+  float speed = static_cast<float>(clock.speed());
+  ImGui::SetNextItemWidth(button * 5.0f +
+                          ImGui::GetStyle().ItemSpacing.x * 4.0f);
+  if (ImGui::SliderFloat("##speed", &speed, -2.0f, 4.0f, "speed %.2fx"))
+    clock.SetSpeed(speed);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("[ and ] halve and double; Ctrl+click to type");
+  ImGui::SameLine();
+  bool loop = clock.loop();
+  if (ImGui::Checkbox("Loop", &loop)) clock.SetLoop(loop);
+  ImGui::SameLine();
+  ImGui::Checkbox("Follow", &state.view.follow);
+  ImGui::SameLine();
+  if (stream.active()) {
+    ImGui::ProgressBar(static_cast<float>(stream.progress()),
+                       ImVec2(button * 3.0f, 0), "search");
+    ImGui::SameLine();
+    ImGui::TextColored(kColorWarn,
+                       clock.buffering()
+                           ? "Waiting for the search: %d frames so far"
+                           : "Searching: %d frames received",
+                       stream.frames());
+  } else if (stream.phase() == StreamPhase::kComplete) {
+    ImGui::TextColored(kColorMuted, "%d frames at %.0f Hz (%.2f s)",
+                       stream.frames(), clock.frame_rate_hz(),
+                       stream.motion().duration_s());
+  } else if (stream.ended()) {
+    ImGui::TextColored(kColorWarn, "Partial motion: %s",
+                       std::string(stream.status().message()).c_str());
+  } else {
+    ImGui::TextColored(kColorMuted, "Draw a path, then Generate (G)");
+  }
+  ImGui::End();
+}
+
+}  // namespace motiongraph::client

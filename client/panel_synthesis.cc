@@ -1,0 +1,197 @@
+// The path and synthesis sections of the sidebar.
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "absl/strings/str_format.h"
+#include "client/app_controller.h"
+#include "client/panels.h"
+#include "client/ui_style.h"
+
+namespace motiongraph::client {
+namespace {
+
+constexpr Action kPresetActions[kNumPathPresets] = {
+    Action::kPresetCircle, Action::kPresetLine,   Action::kPresetFigureEight,
+    Action::kPresetZigzag, Action::kPresetSpiral, Action::kPresetHexagon};
+
+void StreamStatusLine(const AppState& state) {
+  const StreamAssembler& stream = state.synthesis.stream;
+  const char* what =
+      state.synthesis.random_walk ? "Random walk" : "Path synthesis";
+  switch (stream.phase()) {
+    case StreamPhase::kIdle:
+      ImGui::TextColored(kColorMuted, "No motion yet");
+      return;
+    case StreamPhase::kWaitingHeader:
+      ImGui::TextColored(kColorWarn, "%s: waiting for the server...", what);
+      return;
+    case StreamPhase::kStreaming:
+      ImGui::TextColored(kColorWarn, "%s: searching, %d frames so far", what,
+                         stream.frames());
+      return;
+    case StreamPhase::kComplete:
+      ImGui::TextColored(kColorOk, "%s: complete, %d frames (%.1f s)", what,
+                         stream.frames(), stream.motion().duration_s());
+      return;
+    case StreamPhase::kIncomplete:
+    case StreamPhase::kFailed:
+      break;
+  }
+  ImGui::PushTextWrapPos(0.0f);
+  ImGui::TextColored(
+      stream.phase() == StreamPhase::kFailed ? kColorError : kColorWarn,
+      "%s %s: %s", what, StreamPhaseName(stream.phase()),
+      std::string(stream.status().message()).c_str());
+  ImGui::PopTextWrapPos();
+}
+
+}  // namespace
+
+void DrawPathPanel(AppState& state) {
+  AppState::PathPanel& p = state.path;
+  const PathEditor& editor = p.editor;
+  if (editor.points().empty()) {
+    ImGui::TextColored(kColorMuted, "Empty: drag on the floor to draw");
+  } else {
+    ImGui::Text("%zu points, %.2f m", editor.points().size(),
+                editor.length_m());
+    ImGui::SameLine();
+    ImGui::TextColored(kColorMuted, "(drawn every %.0f cm)",
+                       100.0 * editor.spacing_m());
+  }
+  HelpMarker(
+      "Left-drag on the floor draws a new path; Shift+left-drag extends the "
+      "current one. "
+      "Points are placed at a fixed spacing behind the cursor (seed Algorithm "
+      "1), which smooths "
+      "the stroke.");
+  ActionButton(state, "Undo", Action::kUndo,
+               editor.CanUndo() ? "" : "Nothing to undo");
+  ImGui::SameLine();
+  ActionButton(state, "Redo", Action::kRedo,
+               editor.CanRedo() ? "" : "Nothing to redo");
+  ImGui::SameLine();
+  ActionButton(state, "Clear", Action::kClearPath,
+               editor.points().empty() ? "Already empty" : "");
+  ImGui::SameLine();
+  ActionButton(state, "Open...", Action::kOpenPath);
+  ImGui::SameLine();
+  ActionButton(state, "Save...", Action::kSavePath,
+               editor.IsValid() ? "" : "Draw a path first");
+
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.45f);
+  if (ImGui::BeginCombo("##preset", PathPresetName(p.preset))) {
+    for (int i = 0; i < kNumPathPresets; ++i) {
+      const auto preset = static_cast<PathPreset>(i);
+      if (ImGui::Selectable(PathPresetName(preset), preset == p.preset)) {
+        state.pending_actions.push_back(kPresetActions[i]);
+      }
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("Key %d", i + 1);
+    }
+    ImGui::EndCombo();
+  }
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.55f);
+  float& size = p.preset_size_m[static_cast<int>(p.preset)];
+  if (!(size > 0.0f)) size = static_cast<float>(DefaultPresetSize(p.preset));
+  ImGui::SliderFloat("##size", &size, 0.5f, 12.0f, "size %.1f m");
+  if (ImGui::IsItemHovered()) {
+    ImGui::SetTooltip(
+        "Radius, length or lobe radius; Apply to redraw. Turns tighter than ~4 "
+        "m "
+        "radius are hard for walking motion.");
+  }
+  ImGui::SameLine();
+  ActionButton(state, "Apply", kPresetActions[static_cast<int>(p.preset)]);
+}
+
+void DrawSynthesisPanel(AppState& state) {
+  AppState::Synthesis& s = state.synthesis;
+  const auto& graphs = state.connection.graphs;
+  const std::string graph = EffectiveGraph(state);
+  if (ImGui::BeginCombo("Graph", graph.empty() ? "(none)" : graph.c_str())) {
+    for (const auto& g : graphs) {
+      if (ImGui::Selectable(g.name().c_str(), g.name() == graph))
+        s.graph = g.name();
+    }
+    ImGui::EndCombo();
+  }
+  ImGui::SliderFloat("Horizon", &s.horizon_s, 0.25f, 10.0f, "%.2f s");
+  HelpMarker(
+      "Search depth n of the incremental branch and bound: how far ahead each "
+      "search looks.");
+  ImGui::SliderFloat("Keep ratio", &s.keep_ratio, 0.05f, 1.0f, "%.2f");
+  HelpMarker(
+      "Share m of each horizon's best walk that is committed before searching "
+      "again.");
+  if (ImGui::TreeNode("Halting and spacing")) {
+    ImGui::SliderFloat("Halt radius", &s.halt_radius_m, 0.05f, 2.0f, "%.2f m");
+    HelpMarker("The walk stops within this distance of the path's end...");
+    ImGui::SliderFloat("Min. covered", &s.halt_min_fraction, 0.0f, 1.0f,
+                       "%.2f");
+    HelpMarker("... after covering at least this share of the path.");
+    ImGui::SliderFloat("Path spacing", &s.path_spacing_m, 0.001f, 0.2f,
+                       "%.3f m", ImGuiSliderFlags_Logarithmic);
+    HelpMarker("Resampling step of the path on the server (seed Algorithm 2).");
+    if (ImGui::SmallButton("Defaults")) {
+      const AppState::Synthesis defaults;
+      s.horizon_s = defaults.horizon_s;
+      s.keep_ratio = defaults.keep_ratio;
+      s.halt_radius_m = defaults.halt_radius_m;
+      s.halt_min_fraction = defaults.halt_min_fraction;
+      s.path_spacing_m = defaults.path_spacing_m;
+    }
+    ImGui::TreePop();
+  }
+  const float full = ImGui::GetContentRegionAvail().x;
+  const std::string blocked = GenerateBlockedReason(state);
+  const int colours = blocked.empty() ? 2 : 0;
+  if (colours > 0) {
+    ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.20f, 0.38f, 0.72f, 1.0f));
+    ImGui::PushStyleColor(ImGuiCol_ButtonHovered,
+                          ImVec4(0.26f, 0.46f, 0.85f, 1.0f));
+  }
+  ActionButton(state, "Generate", Action::kGenerate, blocked.c_str(),
+               ImVec2(s.stream.active() ? full * 0.62f : full, 0));
+  ImGui::PopStyleColor(colours);
+  if (s.stream.active()) {
+    ImGui::SameLine();
+    ActionButton(state, "Cancel", Action::kCancel, "", ImVec2(-1, 0));
+  }
+  if (s.stream.phase() != StreamPhase::kIdle) {
+    const double progress = s.stream.progress();
+    const std::string overlay =
+        s.random_walk
+            ? absl::StrFormat("%.0f%%  %d frames", 100.0 * progress,
+                              s.stream.frames())
+            : absl::StrFormat("%.0f%%  %.1f / %.1f m", 100.0 * progress,
+                              s.stream.arc_length_m(),
+                              s.stream.header().path_length_m());
+    ImGui::ProgressBar(static_cast<float>(progress), ImVec2(-1, 0),
+                       overlay.c_str());
+  }
+  StreamStatusLine(state);
+
+  ImGui::Spacing();
+  ImGui::TextColored(kColorMuted, "Random walk");
+  ImGui::Separator();
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.5f);
+  ImGui::SliderFloat("##seconds", &s.walk_seconds, 1.0f, 60.0f, "%.0f s");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.55f);
+  ImGui::InputInt("##seed", &s.seed);
+  ImGui::SameLine();
+  if (ImGui::Button("Dice"))
+    s.seed = static_cast<int>(std::random_device()() & 0x7fffffff);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("A new seed (same seed, same walk)");
+  ActionButton(state, "Random walk", Action::kRandomWalk,
+               RandomWalkBlockedReason(state).c_str(),
+               ImVec2(full * 0.5f - 4, 0));
+  ImGui::SameLine();
+  ActionButton(state, "Export motion...", Action::kExportMotion,
+               s.stream.frames() > 0 ? "" : "Generate first", ImVec2(-1, 0));
+}
+
+}  // namespace motiongraph::client

@@ -1,0 +1,71 @@
+// What the 3D view shows this frame, as plain data: camera matrices, the
+// character's capsules, floor ribbons for the path (blue) and trail (red),
+// shadow parameters, and the world points the headless sidecar reports. Built
+// from the AppState without GL, so it is unit-tested; the SceneRenderer only
+// uploads and draws it.
+#ifndef MOTIONGRAPH_CLIENT_SCENE_H_
+#define MOTIONGRAPH_CLIENT_SCENE_H_
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+#include <span>
+#include <vector>
+
+#include "client/app_state.h"
+#include "client/body_model.h"
+#include "client/camera.h"
+
+namespace motiongraph::client {
+
+// Colours of the seed's figures: the drawn path blue, the character's root
+// trail red.
+inline constexpr glm::vec4 kPathColor{0.13f, 0.38f, 0.98f, 1.0f};
+inline constexpr glm::vec4 kTrailColor{0.92f, 0.11f, 0.09f, 1.0f};
+// Heights of the floor decals (metres), so they layer without fighting the
+// floor's depth.
+inline constexpr float kPathHeight = 0.004f;
+inline constexpr float kTrailHeight = 0.008f;
+
+struct RibbonVertex {
+  glm::vec3 position;
+  glm::vec4 color;
+};
+
+struct SceneFrame {
+  Viewport viewport;
+  glm::mat4 view{1.0f};
+  glm::mat4 projection{1.0f};
+  glm::mat4 view_projection{1.0f};
+  glm::vec3 eye{0.0f};
+  glm::vec3 light_dir{0.0f, 1.0f, 0.0f};  // Unit, towards the light.
+  std::vector<Capsule> capsules;          // The character.
+  std::vector<RibbonVertex> ribbons;  // Triangles on the floor, drawn in order.
+  bool show_shadows = true;
+  glm::vec2 shadow_centre{0.0f};  // Floor point around which shadows fall.
+  float shadow_radius = 0.0f;     // 0: nothing casts a shadow.
+  // World points the headless sidecar projects (samples of each, not every
+  // vertex).
+  std::vector<glm::vec3> path_samples;
+  std::vector<glm::vec3> trail_samples;     // Played part only.
+  std::vector<glm::vec3> skeleton_samples;  // Capsule mid points.
+};
+
+// Triangles of a flat ribbon along `points` (x, z) at height `y`, `width`
+// metres wide, mitred at corners (miter length capped so spikes stay short).
+// Appends to `out`; fewer than 2 points add nothing.
+void AppendRibbon(std::span<const glm::vec2> points, float y, float width,
+                  const glm::vec4& color, std::vector<RibbonVertex>& out);
+// A flat ring (inner radius > 0) or disc (inner radius 0) at (centre, y).
+void AppendDisc(glm::vec2 centre, float y, float inner_radius,
+                float outer_radius, const glm::vec4& color,
+                std::vector<RibbonVertex>& out);
+
+// Everything for this frame. Poses the character at the playback clock's
+// moment.
+SceneFrame BuildSceneFrame(const AppState& state);
+
+}  // namespace motiongraph::client
+
+#endif  // MOTIONGRAPH_CLIENT_SCENE_H_
