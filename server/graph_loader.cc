@@ -209,7 +209,9 @@ std::string FormatGraphBuildSpec(const GraphBuildSpec& s) {
 }
 
 GraphBuildSpec DefaultGraphBuildSpec() {
-  return GraphBuildSpec{"walk-run", "16", "16_1[1-9],16_[2-5][0-9]", 30};
+  return GraphBuildSpec{
+      "walk-run", "16",
+      "16_1[1-9],16_2[0-9],16_3[0-2],16_3[5-9],16_4[0-9],16_5[0-6],16_58", 30};
 }
 
 std::string DefaultCacheDirectory() {

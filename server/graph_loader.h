@@ -38,7 +38,9 @@ absl::StatusOr<GraphBuildSpec> ParseGraphBuildSpec(absl::string_view text);
 std::string FormatGraphBuildSpec(const GraphBuildSpec& spec);
 
 // The out-of-the-box graph: "walk-run", subject 16's walks and runs at 30 Hz
-// ("walk-run=16:16_1[1-9],16_[2-5][0-9]@30").
+// (deploy/graphs/subject16.labels; no stops or jumps, where a path search
+// would stand still)
+// ("walk-run=16:16_1[1-9],16_2[0-9],16_3[0-2],16_3[5-9],16_4[0-9],16_5[0-6],16_58@30").
 GraphBuildSpec DefaultGraphBuildSpec();
 
 // $XDG_CACHE_HOME/motiongraph, else $HOME/.cache/motiongraph, else

@@ -102,7 +102,7 @@ TEST_F(LifecycleTest, DefaultsBuildWalkRunIntoTheXdgCacheAndReuseIt) {
     ASSERT_TRUE(stub->ListGraphs(context.get(), {}, &list).ok());
     ASSERT_EQ(list.graphs_size(), 1);
     EXPECT_EQ(list.graphs(0).name(), "walk-run");
-    EXPECT_EQ(list.graphs(0).clips(), 48);
+    EXPECT_EQ(list.graphs(0).clips(), 45);  // walks and runs, no stops
     EXPECT_DOUBLE_EQ(list.graphs(0).frame_rate_hz(), 30);
     (*s)->Signal(SIGINT);
     EXPECT_EQ((*s)->WaitExit(std::chrono::seconds(20)).value_or(-1), 0);

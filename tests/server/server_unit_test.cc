@@ -123,12 +123,17 @@ TEST(StatusConvertTest, KeepsCodeAndMessage) {
 TEST(GraphBuildSpecTest, ParsesAndFormats) {
   ASSERT_OK_AND_ASSIGN(
       GraphBuildSpec s,
-      ParseGraphBuildSpec("walk-run=16:16_1[1-9],16_[2-5][0-9]@30"));
+      ParseGraphBuildSpec("walk-run=16:16_1[1-9],16_2[0-9],16_3[0-2],16_3[5-9],"
+                          "16_4[0-9],16_5[0-6],16_58@30"));
   EXPECT_EQ(s.name, "walk-run");
   EXPECT_EQ(s.subdir, "16");
-  EXPECT_EQ(s.clip_glob, "16_1[1-9],16_[2-5][0-9]");
+  EXPECT_EQ(
+      s.clip_glob,
+      "16_1[1-9],16_2[0-9],16_3[0-2],16_3[5-9],16_4[0-9],16_5[0-6],16_58");
   EXPECT_EQ(s.fps, 30);
-  EXPECT_EQ(FormatGraphBuildSpec(s), "walk-run=16:16_1[1-9],16_[2-5][0-9]@30");
+  EXPECT_EQ(FormatGraphBuildSpec(s),
+            "walk-run=16:16_1[1-9],16_2[0-9],16_3[0-2],16_3[5-9],16_4[0-9],16_"
+            "5[0-6],16_58@30");
   EXPECT_EQ(FormatGraphBuildSpec(DefaultGraphBuildSpec()),
             FormatGraphBuildSpec(s));
   ASSERT_OK_AND_ASSIGN(GraphBuildSpec bare, ParseGraphBuildSpec("all=*"));
