@@ -325,7 +325,7 @@ absl::StatusOr<BuiltGraph> BuildMotionGraph(
   // component, so the union has no dead ends, and walks can change kind where
   // the data allows it.
   auto largest_component = [&](const std::vector<char>& use_edge,
-                               SccResult* out) {
+                               SccResult* scc) {
     std::vector<std::pair<int, int>> pairs;
     std::vector<int> ids;
     for (std::size_t i = 0; i < edges.size(); ++i) {
@@ -333,17 +333,17 @@ absl::StatusOr<BuiltGraph> BuildMotionGraph(
       pairs.emplace_back(edges[i].from, edges[i].to);
       ids.push_back(static_cast<int>(i));
     }
-    *out = StronglyConnectedComponents(static_cast<int>(nodes.size()), pairs);
-    std::vector<std::int64_t> frames(out->num_components, 0);
+    *scc = StronglyConnectedComponents(static_cast<int>(nodes.size()), pairs);
+    std::vector<std::int64_t> frames(scc->num_components, 0);
     for (int i : ids) {
       const GraphEdge& e = edges[i];
       if (e.kind == EdgeKind::kSegment &&
-          out->component[e.from] == out->component[e.to]) {
-        frames[out->component[e.from]] += e.num_frames;
+          scc->component[e.from] == scc->component[e.to]) {
+        frames[scc->component[e.from]] += e.num_frames;
       }
     }
     int best = -1;
-    for (int c = 0; c < out->num_components; ++c) {
+    for (int c = 0; c < scc->num_components; ++c) {
       if (frames[c] > 0 && (best < 0 || frames[c] > frames[best])) best = c;
     }
     return best;

@@ -201,8 +201,8 @@ TEST_F(AmcReaderTest, AngleUnitFromHeaderOrSkeleton) {
   ExpectSameClip(degrees, implicit);
   // :RADIANS with the same angles in radians.
   std::string text = Replace(kTinyAmc, ":DEGREES", ":RADIANS");
-  auto rad = [](double degrees) {
-    return absl::StrFormat("%.17g", degrees * kDegToRad);
+  auto rad = [](double deg) {
+    return absl::StrFormat("%.17g", deg * kDegToRad);
   };
   text = Replace(text, "0 0 90", absl::StrCat("0 0 ", rad(90)));
   text = Replace(text, "ltibia 90", absl::StrCat("ltibia ", rad(90)));
