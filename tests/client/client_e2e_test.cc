@@ -15,7 +15,7 @@ using client::kExitUnreachable;
 
 TEST_F(ClientEndToEndTest, CirclePathShowsSkeletonPathAndTrail) {
   const int code = RunClient("circle", {"--server", *address_, "--preset",
-                                        "circle", "--frames", "240"});
+                                        "circle", "--frames", "480"});
   ASSERT_EQ(code, kExitOk) << ClientLog();
   const Image image(png_);
   ASSERT_TRUE(image.ok()) << png_;
@@ -27,7 +27,9 @@ TEST_F(ClientEndToEndTest, CirclePathShowsSkeletonPathAndTrail) {
       << "mid-walk, not at the start";
 
   const Hits path = CheckPoints(image, sidecar, "path", 3, IsPathBlue);
-  const Hits trail = CheckPoints(image, sidecar, "trail", 3, IsTrailRed);
+  // The newest part of the trail runs under the character and its shadow.
+  const Hits trail = CheckPoints(image, sidecar, "trail", 3, IsTrailRed, 0.0,
+                                 MaskAround(sidecar, "skeleton", 20.0));
   const Hits skeleton = CheckPoints(image, sidecar, "skeleton", 2, IsSkin);
   EXPECT_GE(path.visible, 50);
   EXPECT_GE(trail.visible, 20);

@@ -4,6 +4,7 @@
 #ifndef MOTIONGRAPH_TESTS_CLIENT_E2E_SUPPORT_H_
 #define MOTIONGRAPH_TESTS_CLIENT_E2E_SUPPORT_H_
 
+#include <algorithm>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -81,14 +82,48 @@ struct Hits {
 // Of the sidecar's visible points under `key`, how many have a matching pixel
 // nearby; `dy` shifts the points (a negative control: the same test off the
 // line must fail).
+// Screen points (pixels) near which drawn points are left out of a check:
+// where the character (and its shadow at its feet) covers what is under it.
+struct ScreenMask {
+  std::vector<std::pair<double, double>> centres;
+  double radius = 0;
+  bool Covers(double x, double y) const {
+    for (const auto& [cx, cy] : centres) {
+      if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= radius * radius) {
+        return true;
+      }
+    }
+    return false;
+  }
+};
+
+// The visible points of `key` with `radius` pixels around each.
+inline ScreenMask MaskAround(const JsonValue& sidecar, const char* key,
+                             double radius) {
+  ScreenMask m;
+  m.radius = radius;
+  const JsonValue* points = sidecar.Find(key);
+  if (points == nullptr) return m;
+  for (const JsonValue& p : points->array()) {
+    if (!p.array()[2].boolean()) continue;
+    m.centres.emplace_back(p.array()[0].number(), p.array()[1].number());
+  }
+  return m;
+}
+
+// Counts the visible points of `key` whose pixels pass `test` within
+// `radius`, `dy` pixels below where they are drawn; points `skip` covers are
+// left out.
 inline Hits CheckPoints(const Image& image, const JsonValue& sidecar,
                         const char* key, int radius,
-                        const std::function<bool(Rgb)>& test, double dy = 0.0) {
+                        const std::function<bool(Rgb)>& test, double dy = 0.0,
+                        const ScreenMask& skip = {}) {
   Hits h;
   const JsonValue* points = sidecar.Find(key);
   if (points == nullptr) return h;
   for (const JsonValue& p : points->array()) {
     if (!p.array()[2].boolean()) continue;
+    if (skip.Covers(p.array()[0].number(), p.array()[1].number())) continue;
     ++h.visible;
     h.hits += image.Near(p.array()[0].number(), p.array()[1].number() + dy,
                          radius, test);
