@@ -198,7 +198,10 @@ absl::StatusOr<SearchResult> SearchPath(
       const bool last_of_walk = i + 1 == hs.best_edges_.size();
       const bool halts = last_of_walk && hs.best_halted_;
       const GraphEdge& e = g.edges()[edge];
-      PlacedEdge placed{edge, state.pose, halts ? frames : e.num_frames};
+      // The motion cap is exact: the edge that crosses it is cut there.
+      const int wanted = halts ? frames : e.num_frames;
+      const int room = max_frames - result.num_frames - chunk.num_frames;
+      PlacedEdge placed{edge, state.pose, std::min(wanted, room)};
       // Exact error of the committed frames (the horizon may have cut the
       // edge).
       const int begin = t.begin[edge];
@@ -211,6 +214,10 @@ absl::StatusOr<SearchResult> SearchPath(
       }
       chunk.edges.push_back(placed);
       chunk.num_frames += placed.num_frames;
+      if (placed.num_frames < wanted) {
+        state.arc += t.arc[begin + placed.num_frames - 1];
+        break;
+      }
       state.node = e.to;
       state.pose = Advance(e, state.pose);
       state.arc += t.end_arc[edge];
@@ -218,7 +225,8 @@ absl::StatusOr<SearchResult> SearchPath(
         halted = true;
         break;
       }
-      if (chunk.num_frames >= keep) {
+      if (chunk.num_frames >= keep ||
+          result.num_frames + chunk.num_frames >= max_frames) {
         // What the horizon planned beyond the commit seeds the next one.
         planned.clear();
         for (std::size_t j = i + 1; j < hs.best_edges_.size(); ++j) {

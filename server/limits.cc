@@ -46,6 +46,11 @@ absl::Status ValidateLimits(const ServerLimits& l) {
   if (l.stream_buffer_messages < 1) {
     return absl::InvalidArgumentError("stream buffer must hold a message");
   }
+  if (!positive(l.stream_stall_timeout_s) || l.stream_stall_timeout_s > 3600) {
+    return absl::InvalidArgumentError(absl::StrCat("--stream-stall-timeout-s ",
+                                                   l.stream_stall_timeout_s,
+                                                   " must be in (0, 3600]"));
+  }
   if (!positive(l.search_cpu_s_per_horizon)) {
     return absl::InvalidArgumentError(absl::StrCat("--search-cpu-guard-s ",
                                                    l.search_cpu_s_per_horizon,

@@ -26,6 +26,9 @@ struct ServerLimits {
   int worker_threads = 0;      // --worker-threads (0: 4 per core, >= 4)
   int queue_bound = 64;        // --queue-bound: searches waiting for a worker
   int stream_buffer_messages = 8;  // Messages buffered per stream
+  // --stream-stall-timeout-s: a stream whose client takes no message for this
+  // long is cancelled, freeing its worker.
+  double stream_stall_timeout_s = 30.0;
   // Guard on search CPU per horizon, seconds (SearchOptions).
   double search_cpu_s_per_horizon = 2.0;
 };

@@ -76,6 +76,9 @@ int main(int argc, char** argv) {
   app.add_option("--queue-bound", l.queue_bound,
                  "Searches waiting for a worker before RESOURCE_EXHAUSTED")
       ->capture_default_str();
+  app.add_option("--stream-stall-timeout-s", l.stream_stall_timeout_s,
+                 "Cancel a stream whose client reads nothing for this long")
+      ->capture_default_str();
   app.add_option("--search-cpu-guard-s", l.search_cpu_s_per_horizon,
                  "Search CPU seconds per horizon before the best walk so far "
                  "is taken")
@@ -114,9 +117,10 @@ int main(int argc, char** argv) {
       o.builds.push_back(*spec);
     }
   }
-  if (!(drain_timeout_s >= 0)) {
+  if (!(drain_timeout_s >= 0 && drain_timeout_s <= 86400)) {
     std::fprintf(stderr,
-                 "motiongraph-server: --drain-timeout-s must be >= 0\n");
+                 "motiongraph-server: --drain-timeout-s must be in [0, 86400] "
+                 "seconds\n");
     return 2;
   }
 

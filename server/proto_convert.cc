@@ -21,6 +21,15 @@ void SkeletonToProto(const Skeleton& s, motiongraph::v1::Skeleton* out) {
   }
 }
 
+void StreamHeaderToProto(absl::string_view request_id, const LoadedGraph& g,
+                         motiongraph::v1::StreamHeader* out) {
+  out->set_request_id(std::string(request_id));
+  out->set_graph(g.name);
+  out->set_frame_rate_hz(g.graph.frame_rate_hz());
+  SkeletonToProto(g.graph.skeleton(), out->mutable_skeleton());
+  out->set_num_joints(g.graph.num_joints());
+}
+
 void GraphSummaryToProto(const LoadedGraph& lg,
                          motiongraph::v1::GraphSummary* out) {
   const MotionGraph& g = lg.graph;

@@ -4,6 +4,7 @@
 #ifndef MOTIONGRAPH_SERVER_PROTO_CONVERT_H_
 #define MOTIONGRAPH_SERVER_PROTO_CONVERT_H_
 
+#include "absl/strings/string_view.h"
 #include "common/metrics.h"
 #include "common/path.h"
 #include "common/skeleton.h"
@@ -16,6 +17,11 @@ namespace motiongraph::server {
 inline constexpr double kHeaderPathSpacingM = 0.1;
 
 void SkeletonToProto(const Skeleton& skeleton, motiongraph::v1::Skeleton* out);
+
+// The header fields every stream has: request id, graph name, frame rate,
+// skeleton and joint count (Synthesize adds its resampled path).
+void StreamHeaderToProto(absl::string_view request_id, const LoadedGraph& graph,
+                         motiongraph::v1::StreamHeader* out);
 
 void GraphSummaryToProto(const LoadedGraph& graph,
                          motiongraph::v1::GraphSummary* out);

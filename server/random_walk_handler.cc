@@ -26,16 +26,11 @@ grpc::Status RandomWalkHandler::Run() {
 
   SynthesizeResponse header;
   motiongraph::v1::StreamHeader* h = header.mutable_header();
-  h->set_request_id(call_.request_id());
-  h->set_graph((*graph)->name);
-  h->set_frame_rate_hz((*graph)->graph.frame_rate_hz());
-  SkeletonToProto((*graph)->graph.skeleton(), h->mutable_skeleton());
-  h->set_num_joints((*graph)->graph.num_joints());
+  StreamHeaderToProto(call_.request_id(), **graph, h);
 
   return RunStream(env_, context_, writer_, call_, std::move(header),
                    [g = *std::move(graph), p = *plan](StreamQueue& queue) {
-                     if (!queue.BeginProducing()) return;
-                     queue.Finish(Produce(*g, p, queue));
+                     return Produce(*g, p, queue);
                    });
 }
 

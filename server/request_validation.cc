@@ -206,8 +206,12 @@ absl::StatusOr<RandomWalkPlan> PlanRandomWalk(
   RandomWalkPlan plan;
   plan.seconds = r.seconds();
   plan.seed = r.seed();
-  plan.frames =
-      static_cast<int>(std::ceil(r.seconds() * g.graph.frame_rate_hz()));
+  // The tolerance keeps seconds = frames / rate (the cap itself, say) from
+  // rounding up to one frame more than the cap.
+  plan.frames = std::min(
+      limits.max_frames,
+      std::max(1, static_cast<int>(std::ceil(
+                      r.seconds() * g.graph.frame_rate_hz() - 1e-6))));
   plan.global_positions = r.include_global_positions();
   return plan;
 }

@@ -129,6 +129,7 @@ absl::Status Server::Start(const Options& options) {
                                        options_.limits.queue_bound);
   env.registry = &registry_;
   env.ready = &ready_;
+  env.stopping = &stopping_;
   env.limits = options_.limits;
   env.pool = pool_.get();
   env.stats = stats_.get();

@@ -19,6 +19,8 @@ struct ServiceEnv {
   const GraphRegistry* registry = nullptr;
   // True once every graph is loaded (before that: UNAVAILABLE).
   const std::atomic<bool>* ready = nullptr;
+  // True once Shutdown began (calls cut by the drain are UNAVAILABLE).
+  const std::atomic<bool>* stopping = nullptr;
   ServerLimits limits;
   WorkerPool* pool = nullptr;
   ServerStats* stats = nullptr;

@@ -1,6 +1,9 @@
 // Handler side of streaming calls.
 #include "server/stream_pump.h"
 
+#include <exception>
+#include <utility>
+
 #include "absl/strings/str_cat.h"
 #include "server/status_convert.h"
 
@@ -29,7 +32,20 @@ class StreamSlot {
 };
 
 // Why the stream is gone, for the status and the log.
-grpc::Status GoneStatus(grpc::ServerContext* context) {
+grpc::Status GoneStatus(const ServiceEnv& env, grpc::ServerContext* context,
+                        const StreamQueue& queue) {
+  if (queue.stalled()) {
+    return grpc::Status(
+        grpc::StatusCode::CANCELLED,
+        absl::StrCat("the client read nothing for ",
+                     env.limits.stream_stall_timeout_s,
+                     " s (--stream-stall-timeout-s); the search was stopped"));
+  }
+  if (env.stopping != nullptr && env.stopping->load()) {
+    return grpc::Status(grpc::StatusCode::UNAVAILABLE,
+                        "the server is shutting down and its drain time "
+                        "ran out; the search was stopped");
+  }
   if (std::chrono::system_clock::now() >= context->deadline()) {
     return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
                         "deadline exceeded; the search was stopped");
@@ -49,7 +65,7 @@ bool Gone(grpc::ServerContext* context) {
 grpc::Status RunStream(const ServiceEnv& env, grpc::ServerContext* context,
                        SynthesizeWriter* writer, CallScope& call,
                        SynthesizeResponse header,
-                       std::function<void(StreamQueue&)> job) {
+                       std::function<absl::Status(StreamQueue&)> produce) {
   StreamSlot slot(*env.stats, env.limits.max_streams);
   if (!slot.held()) {
     return grpc::Status(
@@ -57,9 +73,25 @@ grpc::Status RunStream(const ServiceEnv& env, grpc::ServerContext* context,
         absl::StrCat("the server already runs ", env.limits.max_streams,
                      " streams (--max-streams); retry later"));
   }
-  auto queue = std::make_shared<StreamQueue>(env.limits.stream_buffer_messages);
+  // TryCancel is thread-safe and makes the handler's blocked Write return.
+  auto queue = std::make_shared<StreamQueue>(
+      env.limits.stream_buffer_messages,
+      std::chrono::milliseconds(
+          static_cast<long long>(env.limits.stream_stall_timeout_s * 1000)),
+      [context] { context->TryCancel(); });
   const bool accepted = env.pool->TrySubmit(
-      [queue, job = std::move(job)]() mutable { job(*queue); });
+      [queue, produce = std::move(produce)] {
+        if (!queue->BeginProducing()) return;
+        absl::Status status;
+        try {
+          status = produce(*queue);
+        } catch (const std::exception& e) {
+          status = absl::InternalError(
+              absl::StrCat("the search failed: ", e.what()));
+        }
+        queue->Finish(std::move(status));
+      },
+      [queue] { return queue->closed(); });
   if (!accepted) {
     return grpc::Status(
         grpc::StatusCode::RESOURCE_EXHAUSTED,
@@ -86,7 +118,7 @@ grpc::Status RunStream(const ServiceEnv& env, grpc::ServerContext* context,
   while (true) {
     if (Gone(context)) {
       call.set_frames(frames);
-      return stop(GoneStatus(context));
+      return stop(GoneStatus(env, context, *queue));
     }
     const StreamQueue::PopResult r = queue->Pop(&message, kCancelPollInterval);
     if (r == StreamQueue::PopResult::kTimeout) continue;
@@ -102,8 +134,8 @@ grpc::Status RunStream(const ServiceEnv& env, grpc::ServerContext* context,
     }
     if (!writer->Write(message)) {
       call.set_frames(frames);
-      return stop(Gone(context)
-                      ? GoneStatus(context)
+      return stop(Gone(context) || queue->stalled()
+                      ? GoneStatus(env, context, *queue)
                       : grpc::Status(grpc::StatusCode::CANCELLED,
                                      "the stream was closed by the client"));
     }

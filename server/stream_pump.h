@@ -17,6 +17,7 @@
 #include <functional>
 #include <memory>
 
+#include "absl/status/status.h"
 #include "motiongraph/v1/motiongraph.pb.h"
 #include "server/server_stats.h"
 #include "server/service_env.h"
@@ -31,15 +32,18 @@ inline constexpr int kMaxFramesPerMessage = 120;
 using SynthesizeWriter =
     grpc::ServerWriter<motiongraph::v1::SynthesizeResponse>;
 
-// Runs `job(queue)` on the pool, writing `header` first. The job must call
-// queue.BeginProducing() first and, if that returned true, queue.Finish()
-// last. Returns the call's status: RESOURCE_EXHAUSTED at the stream limit or
-// with a full pool, CANCELLED / DEADLINE_EXCEEDED when the client went away,
-// else the job's status. Fills the frames and stop latency of `call`.
+// Runs `produce(queue)` on the pool, writing `header` first; produce pushes
+// the messages and returns the status that ends the call (it does not run at
+// all if the stream is gone before a worker takes it; an exception escaping
+// it, such as std::bad_alloc, becomes INTERNAL). Returns the call's status:
+// RESOURCE_EXHAUSTED at the stream limit or with a full pool, CANCELLED /
+// DEADLINE_EXCEEDED when the client went away or stopped reading, UNAVAILABLE
+// when the drain time ran out, else produce's status. Fills the frames and
+// stop latency of `call`.
 grpc::Status RunStream(const ServiceEnv& env, grpc::ServerContext* context,
                        SynthesizeWriter* writer, CallScope& call,
                        motiongraph::v1::SynthesizeResponse header,
-                       std::function<void(StreamQueue&)> job);
+                       std::function<absl::Status(StreamQueue&)> produce);
 
 }  // namespace motiongraph::server
 

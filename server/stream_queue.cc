@@ -2,11 +2,15 @@
 #include "server/stream_queue.h"
 
 #include <algorithm>
+#include <utility>
 
 namespace motiongraph::server {
 
-StreamQueue::StreamQueue(int capacity)
-    : capacity_(static_cast<std::size_t>(std::max(1, capacity))) {}
+StreamQueue::StreamQueue(int capacity, std::chrono::milliseconds stall_timeout,
+                         std::function<void()> on_stall)
+    : capacity_(static_cast<std::size_t>(std::max(1, capacity))),
+      stall_timeout_(stall_timeout),
+      on_stall_(std::move(on_stall)) {}
 
 bool StreamQueue::BeginProducing() {
   std::lock_guard<std::mutex> lock(mu_);
@@ -17,8 +21,16 @@ bool StreamQueue::BeginProducing() {
 
 bool StreamQueue::Push(motiongraph::v1::SynthesizeResponse message) {
   std::unique_lock<std::mutex> lock(mu_);
-  not_full_.wait(lock,
-                 [this] { return closed_ || messages_.size() < capacity_; });
+  if (!not_full_.wait_for(lock, stall_timeout_, [this] {
+        return closed_ || messages_.size() < capacity_;
+      })) {
+    stalled_ = true;
+    CloseLocked();
+    lock.unlock();
+    not_full_.notify_all();
+    if (on_stall_) on_stall_();
+    return false;
+  }
   if (closed_) return false;
   messages_.push_back(std::move(message));
   lock.unlock();
@@ -53,16 +65,30 @@ StreamQueue::PopResult StreamQueue::Pop(
   return PopResult::kMessage;
 }
 
+void StreamQueue::CloseLocked() {
+  if (closed_) return;
+  closed_ = true;
+  closed_at_ = Clock::now();
+  cancel_.store(true);
+  messages_.clear();
+}
+
 void StreamQueue::Close() {
   {
     std::lock_guard<std::mutex> lock(mu_);
-    if (closed_) return;
-    closed_ = true;
-    closed_at_ = Clock::now();
-    cancel_.store(true);
-    messages_.clear();
+    CloseLocked();
   }
   not_full_.notify_all();
+}
+
+bool StreamQueue::closed() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return closed_;
+}
+
+bool StreamQueue::stalled() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return stalled_;
 }
 
 double StreamQueue::WaitForProducer() {

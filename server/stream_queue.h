@@ -8,6 +8,11 @@
 // search polls, fails every Push, and a producer that has not started yet
 // will not start. Exactly one producer and one consumer; thread-safe between
 // them.
+//
+// Stalls: a reader that stops reading (no message taken for `stall_timeout`)
+// would hold a worker for as long as its connection lives, so Push then gives
+// up: the queue closes as if the stream were gone and `on_stall` runs (the
+// handler cancels the call, which unblocks its pending write).
 #ifndef MOTIONGRAPH_SERVER_STREAM_QUEUE_H_
 #define MOTIONGRAPH_SERVER_STREAM_QUEUE_H_
 
@@ -15,6 +20,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <mutex>
 
 #include "absl/status/status.h"
@@ -27,13 +33,18 @@ class StreamQueue {
   using Clock = std::chrono::steady_clock;
   enum class PopResult { kMessage, kTimeout, kFinished };
 
-  explicit StreamQueue(int capacity);
+  // on_stall may be empty; it runs on the producer's thread, without locks.
+  explicit StreamQueue(
+      int capacity,
+      std::chrono::milliseconds stall_timeout = std::chrono::hours(24),
+      std::function<void()> on_stall = {});
 
   // --- Producer ---
   // False if the stream was closed before the producer started: do nothing
   // (and do not call Finish).
   bool BeginProducing();
-  // Blocks while full; false once closed (stop producing).
+  // Blocks while full, at most the stall timeout; false once closed (stop
+  // producing).
   bool Push(motiongraph::v1::SynthesizeResponse message);
   // No more messages; `status` ends the RPC. Call once after BeginProducing.
   void Finish(absl::Status status);
@@ -47,6 +58,9 @@ class StreamQueue {
                 std::chrono::microseconds timeout);
   // Idempotent.
   void Close();
+  bool closed() const;
+  // True when Push gave up on a reader that stopped reading.
+  bool stalled() const;
   // After Close: blocks until a started producer has finished; returns the
   // seconds from Close to Finish (the stop latency), or 0 if the producer
   // never started or had already finished.
@@ -55,12 +69,16 @@ class StreamQueue {
   absl::Status status() const;
 
  private:
+  void CloseLocked();
+
   const std::size_t capacity_;
+  const std::chrono::milliseconds stall_timeout_;
+  const std::function<void()> on_stall_;
   mutable std::mutex mu_;
   std::condition_variable not_empty_, not_full_, finished_cv_;
   std::deque<motiongraph::v1::SynthesizeResponse> messages_;
   std::atomic<bool> cancel_{false};
-  bool closed_ = false, started_ = false, finished_ = false;
+  bool closed_ = false, started_ = false, finished_ = false, stalled_ = false;
   Clock::time_point closed_at_, finished_at_;
   absl::Status status_;
 };

@@ -26,21 +26,14 @@ grpc::Status SynthesizeHandler::Run() {
 
   SynthesizeResponse header;
   motiongraph::v1::StreamHeader* h = header.mutable_header();
-  h->set_request_id(call_.request_id());
-  h->set_graph((*graph)->name);
-  h->set_frame_rate_hz((*graph)->graph.frame_rate_hz());
-  SkeletonToProto((*graph)->graph.skeleton(), h->mutable_skeleton());
+  StreamHeaderToProto(call_.request_id(), **graph, h);
   ThinnedPathToProto(plan->path, h->mutable_resampled_path());
   h->set_path_length_m(plan->path.length_m());
-  h->set_num_joints((*graph)->graph.num_joints());
 
   return RunStream(env_, context_, writer_, call_, std::move(header),
                    [g = *std::move(graph),
                     p = std::make_shared<SynthesisPlan>(*std::move(plan))](
-                       StreamQueue& queue) {
-                     if (!queue.BeginProducing()) return;
-                     queue.Finish(Produce(*g, *p, queue));
-                   });
+                       StreamQueue& queue) { return Produce(*g, *p, queue); });
 }
 
 absl::Status SynthesizeHandler::Produce(const LoadedGraph& g,

@@ -2,6 +2,7 @@
 #include "server/worker_pool.h"
 
 #include <algorithm>
+#include <utility>
 
 namespace motiongraph::server {
 
@@ -16,7 +17,9 @@ WorkerPool::WorkerPool(int threads, int queue_bound)
 
 WorkerPool::~WorkerPool() { Stop(); }
 
-bool WorkerPool::TrySubmit(std::function<void()> task) {
+bool WorkerPool::TrySubmit(std::function<void()> task,
+                           std::function<bool()> abandoned) {
+  std::vector<Queued> dropped;  // Destroyed outside the lock.
   {
     std::lock_guard<std::mutex> lock(mu_);
     if (stopping_) return false;
@@ -24,8 +27,18 @@ bool WorkerPool::TrySubmit(std::function<void()> task) {
     // still starting up), so they count as room.
     const int free_workers = num_threads_ - busy_;
     const int room = queue_bound_ + free_workers;
-    if (static_cast<int>(queue_.size()) >= room) return false;
-    queue_.push_back(std::move(task));
+    if (static_cast<int>(queue_.size()) >= room) {
+      for (auto it = queue_.begin(); it != queue_.end();) {
+        if (it->abandoned && it->abandoned()) {
+          dropped.push_back(std::move(*it));
+          it = queue_.erase(it);
+        } else {
+          ++it;
+        }
+      }
+      if (static_cast<int>(queue_.size()) >= room) return false;
+    }
+    queue_.push_back({std::move(task), std::move(abandoned)});
   }
   cv_.notify_one();
   return true;
@@ -60,7 +73,7 @@ void WorkerPool::Loop() {
   while (true) {
     cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
     if (queue_.empty()) return;  // Stopping and nothing left to run.
-    std::function<void()> task = std::move(queue_.front());
+    std::function<void()> task = std::move(queue_.front().task);
     queue_.pop_front();
     ++busy_;
     lock.unlock();

@@ -28,8 +28,11 @@ class WorkerPool {
   WorkerPool& operator=(const WorkerPool&) = delete;
 
   // Accepts `task` if a worker is idle or the queue has room; false when the
-  // pool is full or stopped.
-  bool TrySubmit(std::function<void()> task);
+  // pool is full or stopped. `abandoned` (optional) says that a queued task
+  // no longer needs to run (its stream is gone): such tasks are dropped when
+  // the queue is full instead of taking room from live ones.
+  bool TrySubmit(std::function<void()> task,
+                 std::function<bool()> abandoned = {});
 
   // Idempotent; blocks until every accepted task has run.
   void Stop();
@@ -46,7 +49,11 @@ class WorkerPool {
   const int queue_bound_;
   mutable std::mutex mu_;
   std::condition_variable cv_;
-  std::deque<std::function<void()>> queue_;
+  struct Queued {
+    std::function<void()> task;
+    std::function<bool()> abandoned;
+  };
+  std::deque<Queued> queue_;
   int busy_ = 0;
   bool stopping_ = false;
   std::vector<std::thread> threads_;

@@ -3,6 +3,7 @@
 // path following.
 #include "common/path_search.h"
 
+#include <cmath>
 #include <random>
 
 #include "common/bvh_reader.h"
@@ -139,6 +140,11 @@ TEST(PathSearchTest, GuardsFireAndAreReported) {
                        SearchPath(built.graph, tracks, path, o));
   EXPECT_TRUE(capped.motion_cap);
   EXPECT_FALSE(capped.halted);
+  // Exactly the cap: the edge that crosses it is cut.
+  const int cap_frames =
+      static_cast<int>(std::ceil(1.0 * built.graph.frame_rate_hz()));
+  EXPECT_EQ(capped.num_frames, cap_frames);
+  EXPECT_EQ(capped.walk.num_frames(), cap_frames);
 }
 
 TEST(PathSearchTest, RejectsBadOptions) {

@@ -72,6 +72,45 @@ TEST_F(CancelTest, DeadlineExceededStopsTheSearch) {
   EXPECT_EQ(CountOf(Stats(*stub_), "Synthesize", "DEADLINE_EXCEEDED"), 1);
 }
 
+// A client that opens a stream and stops reading: once the transport and the
+// stream's buffer are full, the server gives up after --stream-stall-timeout-s
+// and frees the worker instead of holding it for as long as the connection
+// lives.
+TEST_F(CancelTest, ReaderThatStopsReadingIsCancelledAndFreesItsWorker) {
+  StartServer({"--stream-stall-timeout-s", "1"});
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(64 << 20);
+  args.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);  // Keep the 64 KiB window.
+  auto stub = MakeStub(grpc::CreateCustomChannel(
+      server_->address(), grpc::InsecureChannelCredentials(), args));
+  v1::RandomWalkRequest walk;
+  walk.set_graph(kTestGraph);
+  walk.set_seconds(100);  // About 2.6 MB of frames with positions.
+  walk.set_include_global_positions(true);
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() +
+                       std::chrono::seconds(60));
+  auto reader = stub->RandomWalk(&context, walk);
+  v1::SynthesizeResponse message;
+  ASSERT_TRUE(reader->Read(&message) && message.has_header());
+  const auto t0 = std::chrono::steady_clock::now();
+  // No more reads: the stream must end on the server within the stall
+  // timeout plus the time to fill the buffers.
+  while (Stats(*stub_).active_streams() > 0 && SecondsSince(t0) < 10) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const double freed_s = SecondsSince(t0);
+  EXPECT_LT(freed_s, 10.0) << server_->Log();
+  EXPECT_THAT(server_->Log(),
+              ::testing::HasSubstr("read nothing for 1 s "
+                                   "(--stream-stall-timeout-s)"));
+  while (reader->Read(&message)) {
+  }
+  EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::CANCELLED);
+  std::cout << "[server] stalled reader: stream freed " << freed_s
+            << " s after the client stopped reading (timeout 1 s)\n";
+}
+
 // One worker, one queue slot: a running search, a queued one, then an
 // immediate RESOURCE_EXHAUSTED; the queued one completes once the first is
 // cancelled.

@@ -162,13 +162,16 @@ TEST_F(LifecycleTest, SigtermCancelsStreamsStillRunningAtTheDrainDeadline) {
                    }
                    return true;
                  });
-  EXPECT_FALSE(r.status.ok());
+  EXPECT_EQ(r.status.error_code(), grpc::StatusCode::UNAVAILABLE)
+      << r.status.error_message();
   EXPECT_FALSE(r.summary.has_value());
   EXPECT_EQ(server_->WaitExit(std::chrono::seconds(10)).value_or(-1), 0);
   EXPECT_LT(SecondsSince(signalled_at), 3.0);
+  // Logged and counted as the drain's doing, not as a client cancel.
   EXPECT_THAT(
       server_->Log(),
-      ::testing::HasSubstr("method=Synthesize graph=test code=CANCELLED"));
+      ::testing::HasSubstr("method=Synthesize graph=test code=UNAVAILABLE"));
+  EXPECT_THAT(server_->Log(), ::testing::HasSubstr("drain time ran out"));
 }
 
 TEST_F(LifecycleTest, LoadFailuresAndBadFlagsExitNonZero) {

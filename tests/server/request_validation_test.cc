@@ -123,6 +123,13 @@ TEST_F(RequestValidationTest, MotionLimits) {
   w.set_seconds(2.05);
   ASSERT_OK_AND_ASSIGN(RandomWalkPlan p, PlanRandomWalk(w, *graph_, limits_));
   EXPECT_EQ(p.frames, 21);  // ceil(2.05 s x 10 Hz)
+  // At the cap itself (seconds = max_frames / rate, not exact in binary):
+  // exactly max_frames, never one more.
+  limits_.max_frames = 248;
+  limits_.max_motion_s = 100;
+  w.set_seconds(248.0 / 10.0);
+  ASSERT_OK_AND_ASSIGN(p, PlanRandomWalk(w, *graph_, limits_));
+  EXPECT_EQ(p.frames, 248);
   EXPECT_STATUS(ValidateGraphField(""), StatusCode::kInvalidArgument,
                 "graph is empty");
 }

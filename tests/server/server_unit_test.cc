@@ -100,6 +100,46 @@ TEST(StreamQueueTest, DeliversInOrderThenFinished) {
   EXPECT_EQ(q.Pop(&m, milliseconds(1)), StreamQueue::PopResult::kFinished);
 }
 
+TEST(WorkerPoolTest, AbandonedQueuedTasksGiveWayToLiveOnes) {
+  std::atomic<bool> release{false};
+  struct Release {
+    std::atomic<bool>& flag;
+    ~Release() { flag = true; }
+  } release_on_exit{release};
+  WorkerPool pool(1, 1);
+  std::atomic<int> ran{0};
+  ASSERT_TRUE(pool.TrySubmit([&] {
+    while (!release.load()) std::this_thread::sleep_for(milliseconds(1));
+  }));
+  while (pool.busy() < 1) std::this_thread::sleep_for(milliseconds(1));
+  std::atomic<bool> gone{false};
+  ASSERT_TRUE(pool.TrySubmit([&] { ++ran; }, [&] { return gone.load(); }));
+  EXPECT_FALSE(pool.TrySubmit([&] { ran += 10; }));  // Full.
+  gone = true;  // Its client left: the queued task no longer holds room.
+  EXPECT_TRUE(pool.TrySubmit([&] { ran += 100; }));
+  EXPECT_EQ(pool.queued(), 1);
+  release = true;
+  pool.Stop();
+  EXPECT_EQ(ran.load(), 100);
+}
+
+TEST(StreamQueueTest, ReaderThatStopsReadingIsGivenUpOn) {
+  std::atomic<int> stalls{0};
+  StreamQueue q(1, milliseconds(50), [&] { ++stalls; });
+  ASSERT_TRUE(q.BeginProducing());
+  ASSERT_TRUE(q.Push({}));  // Fills the queue; nobody pops.
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(q.Push({}));
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, milliseconds(50));
+  EXPECT_EQ(stalls.load(), 1);
+  EXPECT_TRUE(q.stalled());
+  EXPECT_TRUE(q.closed());
+  EXPECT_TRUE(q.cancel_flag()->load());
+  q.Finish(absl::CancelledError("stalled"));
+  q.Close();  // What the handler does next: idempotent.
+  EXPECT_GE(q.WaitForProducer(), 0.0);
+}
+
 TEST(StreamQueueTest, ClosedBeforeStartNeverStarts) {
   StreamQueue q(1);
   q.Close();
