@@ -55,7 +55,9 @@ class Fd {
 
 absl::StatusOr<std::string> ReadFile(const std::string& path,
                                      std::uint64_t max_bytes) {
-  Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
+  // O_NONBLOCK: opening a FIFO (or a device) must not wait for a writer; it
+  // is then refused below. Reads of regular files ignore the flag.
+  Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK));
   if (fd.get() < 0) return ErrnoStatus(errno, "cannot open", path);
   struct stat st;
   if (::fstat(fd.get(), &st) != 0)

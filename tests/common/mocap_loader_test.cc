@@ -1,6 +1,7 @@
 // Discovering and pairing mocap files; glob filters.
 #include "common/mocap_loader.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -78,6 +79,11 @@ TEST(FileIoTest, DirectoryMissingAndUnreadable) {
   { std::ofstream(big) << std::string(1000, 'x'); }
   EXPECT_STATUS(ReadFile(big, 100), absl::StatusCode::kResourceExhausted,
                 "over the limit");
+  // A FIFO with no writer: refused at once, not waited on.
+  const std::string fifo = dir + "/pipe.amc";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_STATUS(ReadFile(fifo), absl::StatusCode::kFailedPrecondition,
+                "not a regular file");
   if (::geteuid() != 0) {  // root reads anything; the permission case only
                            // means something otherwise.
     std::filesystem::permissions(big, std::filesystem::perms::none);
