@@ -163,11 +163,15 @@ void ApplyAction(AppState& state, NetworkPort& net, Action action) {
     case Action::kToggleLoop:
       clock.SetLoop(!clock.loop());
       break;
-    case Action::kSlower:
-      clock.SetSpeed(std::max(0.125, clock.speed() * 0.5));
+    case Action::kSlower: {
+      // Halve the magnitude, keep the direction, never reach 0.
+      const double s = clock.speed() * 0.5;
+      clock.SetSpeed(std::abs(s) < 0.125 ? std::copysign(0.125, clock.speed())
+                                         : s);
       break;
+    }
     case Action::kFaster:
-      clock.SetSpeed(clock.speed() * 2.0);
+      clock.SetSpeed(clock.speed() == 0.0 ? 0.125 : clock.speed() * 2.0);
       break;
     case Action::kToggleFollow:
       state.view.follow = !state.view.follow;

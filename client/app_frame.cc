@@ -185,7 +185,13 @@ int StartApp(ClientApp& app, std::unique_ptr<NetworkPort> net) {
 
 bool RunFrame(ClientApp& app) {
   AppState& state = app.state;
-  glfwPollEvents();
+  // Minimised, swaps return at once: wait for events (up to 50 ms, so the
+  // network keeps being drained) instead of spinning a core.
+  if (glfwGetWindowAttrib(app.window, GLFW_ICONIFIED)) {
+    glfwWaitEventsTimeout(0.05);
+  } else {
+    glfwPollEvents();
+  }
   const double now = MonotonicSeconds();
   const double dt = std::clamp(now - app.last_frame_s, 0.0, 0.25);
   app.last_frame_s = now;

@@ -64,6 +64,28 @@ std::vector<Entry> List(const std::string& dir,
   return entries;
 }
 
+// List() of the dialog's directory, kept between frames (listing a large or
+// remote directory every frame would stall the UI) and refreshed when the
+// directory or the extensions change, or after a couple of seconds.
+const std::vector<Entry>& CachedList(
+    const std::string& dir, const std::vector<std::string>& extensions) {
+  static struct {
+    std::string dir;
+    std::vector<std::string> extensions;
+    double listed_at_s = -1e9;
+    std::vector<Entry> entries;
+  } cache;
+  const double now = ImGui::GetTime();
+  if (dir != cache.dir || extensions != cache.extensions ||
+      now - cache.listed_at_s > 2.0) {
+    cache.entries = List(dir, extensions);
+    cache.dir = dir;
+    cache.extensions = extensions;
+    cache.listed_at_s = now;
+  }
+  return cache.entries;
+}
+
 // Runs the chosen operation; returns whether the dialog may close.
 bool Accept(AppState& state) {
   AppState::Files& f = state.files;
@@ -119,24 +141,34 @@ void DrawFileDialog(AppState& state) {
       ImGui::IsMouseDoubleClicked(0)) {
     f.directory = fs::path(f.directory).parent_path().string();
   }
-  for (const Entry& e : List(f.directory, extensions)) {
-    const std::string label = e.directory ? e.name + "/" : e.name;
-    if (e.directory) ImGui::PushStyleColor(ImGuiCol_Text, kColorPath);
-    const bool clicked =
-        ImGui::Selectable(label.c_str(), !e.directory && e.name == f.name,
-                          ImGuiSelectableFlags_AllowDoubleClick);
-    if (e.directory) ImGui::PopStyleColor();
-    if (!clicked) continue;
-    if (e.directory) {
-      if (ImGui::IsMouseDoubleClicked(0)) {
-        f.directory = (fs::path(f.directory) / e.name).string();
-        break;  // The listing changed.
+  // Only CachedList changes the cache, and only at the next frame.
+  const std::vector<Entry>& entries = CachedList(f.directory, extensions);
+  ImGuiListClipper clipper;
+  clipper.Begin(static_cast<int>(entries.size()));
+  bool listing_changed = false;
+  while (!listing_changed && clipper.Step()) {
+    for (int i = clipper.DisplayStart; i < clipper.DisplayEnd; ++i) {
+      const Entry& e = entries[static_cast<std::size_t>(i)];
+      const std::string label = e.directory ? e.name + "/" : e.name;
+      if (e.directory) ImGui::PushStyleColor(ImGuiCol_Text, kColorPath);
+      const bool clicked =
+          ImGui::Selectable(label.c_str(), !e.directory && e.name == f.name,
+                            ImGuiSelectableFlags_AllowDoubleClick);
+      if (e.directory) ImGui::PopStyleColor();
+      if (!clicked) continue;
+      if (e.directory) {
+        if (ImGui::IsMouseDoubleClicked(0)) {
+          f.directory = (fs::path(f.directory) / e.name).string();
+          listing_changed = true;
+          break;
+        }
+      } else {
+        f.name = e.name;
+        if (ImGui::IsMouseDoubleClicked(0) && Accept(state)) open = false;
       }
-    } else {
-      f.name = e.name;
-      if (ImGui::IsMouseDoubleClicked(0) && Accept(state)) open = false;
     }
   }
+  if (listing_changed) clipper.End();  // Step() did not run to its end.
   ImGui::EndChild();
   ImGui::SetNextItemWidth(-1);
   const bool enter = ImGui::InputTextWithHint(

@@ -66,6 +66,14 @@ std::shared_ptr<GrpcNetwork::Connection> MakeConnection(
   args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 250);
   args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 2000);
   args.SetMaxReceiveMessageSize(64 << 20);
+  // A link that goes silent mid-stream (Wi-Fi drop, host gone) sends no FIN:
+  // ping every 20 s during calls and give up after 10 s without an answer, so
+  // the stream fails with UNAVAILABLE instead of hanging. The server accepts
+  // pings every 10 s (--min-client-ping-interval-s).
+  args.SetInt(GRPC_ARG_KEEPALIVE_TIME_MS, 20000);
+  args.SetInt(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, 10000);
+  args.SetInt(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 0);
+  args.SetInt(GRPC_ARG_HTTP2_MAX_PINGS_WITHOUT_DATA, 0);
   connection->channel =
       grpc::CreateCustomChannel(settings.address, credentials, args);
   connection->stub = v1::MotionGraphService::NewStub(connection->channel);
@@ -182,8 +190,15 @@ void GrpcNetwork::ControlLoop() {
       if (stop_) return;
       command = std::move(control_queue_.front());
       control_queue_.pop_front();
-      if (command.settings) connection_ = MakeConnection(*command.settings);
       connection = connection_;
+    }
+    if (command.settings) {
+      // Outside the lock: it reads the CA file, and PollEvents (the render
+      // thread) takes the lock every frame.
+      connection = MakeConnection(*command.settings);
+      std::lock_guard<std::mutex> lock(mu_);
+      if (stop_) return;
+      connection_ = connection;
     }
     ConnectResult result;
     result.attempt_id = command.id;

@@ -48,6 +48,10 @@ int main(int argc, char** argv) {
     glfwTerminate();
     return kExitGraphics;
   }
+  // Below this the panels cannot be laid out usefully.
+  if (!headless) {
+    glfwSetWindowSizeLimits(window, 640, 400, GLFW_DONT_CARE, GLFW_DONT_CARE);
+  }
   glfwMakeContextCurrent(window);
   glfwSwapInterval(options->vsync && !headless ? 1 : 0);
 

@@ -166,7 +166,10 @@ UiLayout ComputeLayout(const AppState& state, float menu_height,
   }
   layout.margin = std::round(10.0f * state.render.ui_scale);
   if (state.view.show_metrics)
-    layout.metrics_width = std::round(330.0f * state.render.ui_scale);
+    // Never more than half the 3D view: a small window keeps its scene.
+    layout.metrics_width =
+        std::min(std::round(330.0f * state.render.ui_scale),
+                 0.5f * std::max(0.0f, display.x - layout.sidebar_width));
   layout.view_min = ImVec2(layout.sidebar_width, menu_height);
   layout.view_max =
       ImVec2(display.x,

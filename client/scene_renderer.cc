@@ -84,7 +84,9 @@ absl::Status SceneRenderer::Init(const std::string& shader_dir,
                           name.find("swrast") != std::string::npos;
     msaa_samples = software ? 0 : 4;
   }
-  samples_ = std::clamp(msaa_samples, 0, 8);
+  GLint max_samples = 0;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  samples_ = std::clamp(msaa_samples, 0, std::min(8, max_samples));
   empty_vao_ = GlVertexArray::Create();
 
   // Floor: a unit quad scaled and centred in the vertex shader.
@@ -185,6 +187,8 @@ void SceneRenderer::EnsureTarget(int width, int height) {
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
     samples_ = 0;  // No multisampling here: draw straight into the window.
     target_.reset();
+    target_color_.reset();
+    target_depth_.reset();
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   target_width_ = width;

@@ -109,12 +109,20 @@ absl::Status StreamAssembler::OnMessage(const v1::SynthesizeResponse& message,
 
 absl::Status StreamAssembler::OnHeader(const v1::StreamHeader& header) {
   if (has_header_) return Fail(absl::DataLossError("second stream header"));
-  if (!(header.frame_rate_hz() > 0.0) ||
-      !std::isfinite(header.frame_rate_hz())) {
-    return Fail(absl::DataLossError(absl::StrCat(
-        "stream header: frame rate ", header.frame_rate_hz(), " Hz")));
+  // The readers' range: anything else is a broken server, and a rate near 0
+  // would make the motion's duration infinite.
+  if (!(header.frame_rate_hz() >= 1.0 && header.frame_rate_hz() <= 10000.0)) {
+    return Fail(absl::DataLossError(
+        absl::StrCat("stream header: frame rate ", header.frame_rate_hz(),
+                     " Hz is outside [1, 10000] Hz")));
   }
   const int joints = header.skeleton().joints_size();
+  if (joints > kMaxJoints) {
+    return Fail(absl::DataLossError(absl::StrCat("stream header: ", joints,
+                                                 " joints exceed the client's "
+                                                 "limit of ",
+                                                 kMaxJoints)));
+  }
   if (joints == 0 ||
       (header.num_joints() != 0 && header.num_joints() != joints)) {
     return Fail(absl::DataLossError(
@@ -154,7 +162,18 @@ absl::Status StreamAssembler::OnChunk(const v1::FrameChunk& chunk,
   if (std::isfinite(chunk.progress()))
     progress_ = std::max(progress_, chunk.progress());
   if (std::isfinite(chunk.arc_length_m())) arc_length_m_ = chunk.arc_length_m();
-  history_.push_back({received_s - request_time_s_, progress_});
+  // Only changes of progress, and at most kMaxHistory samples (every other
+  // one is dropped when full): a stream of empty chunks cannot grow it.
+  if (history_.empty() || progress_ > history_.back().progress) {
+    if (history_.size() >= kMaxHistory) {
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < history_.size(); i += 2) {
+        history_[kept++] = history_[i];
+      }
+      history_.resize(kept);
+    }
+    history_.push_back({received_s - request_time_s_, progress_});
+  }
   if (chunk.final()) {
     final_seen_ = true;
     expected_frames_ = first + n;

@@ -48,6 +48,11 @@ class StreamAssembler {
   // Bound on the frames one stream may deliver (10 min at 120 Hz): a runaway
   // server must not exhaust the client's memory.
   static constexpr int kMaxFrames = 72000;
+  // Joints per skeleton (mocap skeletons have 20-70): with kMaxFrames this
+  // bounds the motion's memory at about 150 MB.
+  static constexpr int kMaxJoints = 128;
+  // Progress samples kept for the metrics plot.
+  static constexpr std::size_t kMaxHistory = 1024;
 
   // Forgets the previous motion; the request was sent at `request_time_s`.
   void Begin(double request_time_s);

@@ -364,6 +364,20 @@ TEST_F(AppControllerTest, PresetKeysReplaceThePathUndoably) {
   EXPECT_TRUE(state_.path.editor.points().empty());
 }
 
+TEST_F(AppControllerTest, SpeedKeysKeepTheDirectionAndLeaveZero) {
+  PlaybackClock& clock = state_.playback.clock;
+  clock.SetSpeed(-1.0);
+  ApplyAction(state_, net_, Action::kSlower);
+  EXPECT_DOUBLE_EQ(clock.speed(), -0.5);
+  for (int i = 0; i < 5; ++i) ApplyAction(state_, net_, Action::kSlower);
+  EXPECT_DOUBLE_EQ(clock.speed(), -0.125);  // Never 0, never forwards.
+  clock.SetSpeed(0.0);
+  ApplyAction(state_, net_, Action::kFaster);
+  EXPECT_GT(clock.speed(), 0.0);
+  ApplyAction(state_, net_, Action::kFaster);
+  EXPECT_DOUBLE_EQ(clock.speed(), 0.25);
+}
+
 TEST_F(AppControllerTest, FollowCameraMovesTowardsTheCharacter) {
   ConnectOk();
   const std::uint64_t id = GenerateCircle();

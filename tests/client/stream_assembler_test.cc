@@ -2,6 +2,7 @@
 // chunks, streams that end early, malformed data.
 #include "client/stream_assembler.h"
 
+#include "absl/strings/str_cat.h"
 #include "tests/client/stream_fixtures.h"
 #include "tests/util/test_util.h"
 
@@ -185,6 +186,29 @@ TEST(StreamAssemblerProtocolTest, RejectsMalformedStreams) {
     EXPECT_STATUS(s.OnMessage(header, 0.0), absl::StatusCode::kDataLoss,
                   "frame rate 0");
   }
+  for (const double rate : {1e-300, 0.5, 2e4}) {
+    // A rate near 0 would make the timeline infinite (ImGui aborts on it).
+    StreamAssembler s;
+    s.Begin(0.0);
+    auto header = Header();
+    header.mutable_header()->set_frame_rate_hz(rate);
+    EXPECT_STATUS(s.OnMessage(header, 0.0), absl::StatusCode::kDataLoss,
+                  "is outside [1, 10000] Hz");
+  }
+  {
+    StreamAssembler s;
+    s.Begin(0.0);
+    auto header = Header();
+    auto* skeleton = header.mutable_header()->mutable_skeleton();
+    while (skeleton->joints_size() <= StreamAssembler::kMaxJoints) {
+      v1::Joint* j = skeleton->add_joints();
+      j->set_name(absl::StrCat("extra", skeleton->joints_size()));
+      j->set_parent(0);
+    }
+    header.mutable_header()->set_num_joints(skeleton->joints_size());
+    EXPECT_STATUS(s.OnMessage(header, 0.0), absl::StatusCode::kDataLoss,
+                  "joints exceed the client's limit");
+  }
   {
     StreamAssembler s;
     s.Begin(0.0);
@@ -252,6 +276,29 @@ TEST(StreamAssemblerProtocolTest, RejectsMalformedStreams) {
     EXPECT_STATUS(s.OnMessage(v1::SynthesizeResponse(), 0.0),
                   absl::StatusCode::kDataLoss, "no header, chunk or summary");
   }
+}
+
+TEST(StreamAssemblerProtocolTest, ProgressHistoryStaysBounded) {
+  StreamAssembler s;
+  s.Begin(0.0);
+  ASSERT_OK(s.OnMessage(Header(), 0.0));
+  // Empty chunks with no new progress add nothing; rising progress is kept
+  // to at most kMaxHistory samples, oldest and newest included.
+  for (int i = 0; i < 5000; ++i) {
+    v1::SynthesizeResponse empty;
+    empty.mutable_chunk()->set_first_frame(0);
+    ASSERT_OK(s.OnMessage(empty, 0.001 * i));
+  }
+  EXPECT_LE(s.progress_history().size(), 1u);
+  for (int i = 1; i <= 5000; ++i) {
+    v1::SynthesizeResponse c;
+    c.mutable_chunk()->set_first_frame(0);
+    c.mutable_chunk()->set_progress(i / 5000.0);
+    ASSERT_OK(s.OnMessage(c, 10.0 + 0.001 * i));
+  }
+  ASSERT_LE(s.progress_history().size(), StreamAssembler::kMaxHistory);
+  EXPECT_GT(s.progress_history().size(), StreamAssembler::kMaxHistory / 2);
+  EXPECT_DOUBLE_EQ(s.progress_history().back().progress, 1.0);
 }
 
 TEST(StreamAssemblerProtocolTest, NormalisesNearlyUnitQuaternions) {
