@@ -145,6 +145,7 @@ void Driver::Work(std::vector<Candidate>& out, std::int64_t& evaluated) {
   internal::TileEvaluator eval(packed_, o_.window_frames);
   std::vector<double> d;
   while (true) {
+    if (o_.stop != nullptr && o_.stop->load(std::memory_order_relaxed)) return;
     const std::size_t i = next_.fetch_add(1, std::memory_order_relaxed);
     if (i >= tasks_.size()) return;
     RunTile(tasks_[i], eval, d, out, evaluated);
@@ -239,7 +240,11 @@ absl::StatusOr<DistanceMapResult> FindLocalMinima(
     const FrameClouds& clouds, const DistanceMapOptions& options) {
   if (absl::Status s = ValidateOptions(clouds, options); !s.ok()) return s;
   Driver driver(clouds, options);
-  return driver.Run();
+  DistanceMapResult result = driver.Run();
+  if (options.stop != nullptr && options.stop->load()) {
+    return absl::CancelledError("distance map: stopped");
+  }
+  return result;
 }
 
 DistanceBlockEvaluator::DistanceBlockEvaluator(const FrameClouds& clouds,

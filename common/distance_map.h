@@ -16,6 +16,7 @@
 #ifndef MOTIONGRAPH_COMMON_DISTANCE_MAP_H_
 #define MOTIONGRAPH_COMMON_DISTANCE_MAP_H_
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <glm/vec3.hpp>
@@ -52,6 +53,8 @@ struct DistanceMapOptions {
   // Called on the calling thread about ten times a second: (pairs done, pairs
   // total).
   std::function<void(std::int64_t, std::int64_t)> progress;
+  // Checked between tiles: once true, FindLocalMinima returns Cancelled.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 // A local minimum of D: windows starting at global frames a and b, a's clip <=

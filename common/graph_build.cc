@@ -124,12 +124,16 @@ absl::StatusOr<BuiltGraph> BuildMotionGraph(
   dm.stride = o.stride;
   dm.alignment = o.alignment;
   dm.threads = o.threads;
+  dm.stop = o.stop;
   dm.progress = [&](std::int64_t done, std::int64_t total) {
     progress("distance map",
              total > 0 ? static_cast<double>(done) / total : 1.0);
   };
   MG_ASSIGN_OR_RETURN(DistanceMapResult map, FindLocalMinima(clouds, dm));
   rep.map_s = Since(t);
+  if (o.stop != nullptr && o.stop->load()) {
+    return absl::CancelledError("graph build: stopped");
+  }
   rep.pairs_evaluated = map.pairs_evaluated;
   rep.local_minima = static_cast<int>(map.local_minima.size());
 

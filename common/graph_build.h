@@ -5,6 +5,7 @@
 #ifndef MOTIONGRAPH_COMMON_GRAPH_BUILD_H_
 #define MOTIONGRAPH_COMMON_GRAPH_BUILD_H_
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -48,6 +49,9 @@ struct GraphBuildOptions {
   double min_transition_spacing_s = 0.2;
   // (stage, fraction done in [0, 1]) from the calling thread.
   std::function<void(absl::string_view, double)> progress;
+  // Checked during the distance map and between stages: once true, the build
+  // returns Cancelled (a server shutting down mid-build).
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct GraphBuildReport {

@@ -122,6 +122,7 @@ absl::StatusOr<MotionGraph> BuildOrLoadCached(const GraphLoadOptions& o,
   MG_ASSIGN_OR_RETURN(GraphSources src, LoadGraphSources(sources));
   GraphBuildOptions build;
   build.threads = o.build_threads;
+  build.stop = o.stop;
   const std::string info = DescribeBuild(sources, build) + src.info;
   const std::uint64_t key =
       Fnv1a64(absl::StrCat(info, "\ngraph-file-version: ", kGraphFileVersion));

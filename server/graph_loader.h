@@ -55,7 +55,8 @@ struct GraphLoadOptions {
   int build_threads = 0;  // GraphBuildOptions::threads (0 = all cores).
   // One progress/result line at a time (no trailing newline).
   std::function<void(const std::string&)> log;
-  // Checked between graphs: true stops loading (Cancelled).
+  // Checked between graphs and during builds: true stops loading
+  // (Cancelled).
   const std::atomic<bool>* stop = nullptr;
 };
 

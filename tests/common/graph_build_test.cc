@@ -2,6 +2,7 @@
 // determinism.
 #include "common/graph_build.h"
 
+#include <atomic>
 #include <map>
 
 #include "common/graph_file.h"
@@ -84,6 +85,16 @@ TEST_F(GraphBuildTest, ThresholdRulesAcceptWhatTheySay) {
   EXPECT_STATUS(BuildMotionGraph(*sources_->db, {}, o),
                 absl::StatusCode::kFailedPrecondition,
                 "no transition accepted");
+}
+
+TEST_F(GraphBuildTest, StopFlagCancelsTheBuild) {
+  std::atomic<bool> stop{true};
+  GraphBuildOptions o;
+  o.stop = &stop;
+  EXPECT_STATUS(BuildMotionGraph(*sources_->db, {}, o),
+                absl::StatusCode::kCancelled, "stopped");
+  stop = false;
+  EXPECT_OK(BuildMotionGraph(*sources_->db, {}, o).status());
 }
 
 TEST_F(GraphBuildTest, TransitionSpacingKeepsTheBestOfNearbyMinima) {

@@ -58,6 +58,31 @@ TEST_F(LifecycleTest, HealthIsNotServingWhileLoadingThenServing) {
   EXPECT_EQ(CountCacheFiles(cache.path(), "fresh"), 1);
 }
 
+// SIGTERM while a graph is being built (all 58 clips at 120 Hz: seconds of
+// distance map) stops the build instead of waiting for it.
+TEST_F(LifecycleTest, SigtermDuringAGraphBuildStopsItPromptly) {
+  ScratchDir cache("stop-cache");
+  auto started =
+      ServerProcess::Start({"--data", DataDir(), "--build", "big=16:16_*@120",
+                            "--cache-dir", cache.path()},
+                           /*wait_serving=*/false);
+  ASSERT_TRUE(started.ok()) << started.status();
+  server_ = *std::move(started);
+  const auto t_wait = std::chrono::steady_clock::now();
+  while (!absl::StrContains(server_->Log(), "building: distance map") &&
+         SecondsSince(t_wait) < 30) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_THAT(server_->Log(), ::testing::HasSubstr("building: distance map"));
+  const auto t0 = std::chrono::steady_clock::now();
+  server_->Signal(SIGTERM);
+  EXPECT_EQ(server_->WaitExit(std::chrono::seconds(20)).value_or(-1), 0);
+  const double exit_s = SecondsSince(t0);
+  std::cout << "[server] SIGTERM mid-build: exited after " << exit_s << " s\n";
+  EXPECT_LT(exit_s, 1.5) << server_->Log();
+  EXPECT_EQ(CountCacheFiles(cache.path(), "big"), 0) << "nothing half-built";
+}
+
 TEST_F(LifecycleTest, NextStartLoadsTheCacheAndAChangedInputRebuilds) {
   ScratchDir data("data"), cache("cache");
   const fs::path subject = fs::path(data.path()) / "16";
