@@ -141,7 +141,16 @@ float UiScaleFor(const ClientOptions& options, GLFWwindow* window) {
   if (options.ui_scale > 0.0f) return options.ui_scale;
   float x = 1.0f, y = 1.0f;
   glfwGetWindowContentScale(window, &x, &y);
-  return std::clamp(std::max(x, y), 0.5f, 4.0f);
+  // Where window coordinates are already logical points (macOS, Wayland:
+  // the framebuffer is larger than the window), that ratio carries part of
+  // the content scale and the UI, laid out in window coordinates, must not
+  // be scaled by it again. On X11 and Windows the ratio is 1.
+  int window_w = 0, window_h = 0, fb_w = 0, fb_h = 0;
+  glfwGetWindowSize(window, &window_w, &window_h);
+  glfwGetFramebufferSize(window, &fb_w, &fb_h);
+  const float fb_ratio =
+      window_w > 0 && fb_w > 0 ? static_cast<float>(fb_w) / window_w : 1.0f;
+  return std::clamp(std::max(x, y) / std::max(1.0f, fb_ratio), 0.5f, 4.0f);
 }
 
 int StartApp(ClientApp& app, std::unique_ptr<NetworkPort> net) {
@@ -199,8 +208,10 @@ bool RunFrame(ClientApp& app) {
 
   // High-DPI: the window moved to a monitor with another scale; re-rasterise
   // the fonts.
+  // (Not while minimised: a 0x0 framebuffer says nothing about the scale.)
   if (const float scale = UiScaleFor(app.options, app.window);
-      scale != state.render.ui_scale) {
+      scale != state.render.ui_scale &&
+      !glfwGetWindowAttrib(app.window, GLFW_ICONIFIED)) {
     state.render.ui_scale = scale;
     ApplyUiStyle(scale);
     ImGui_ImplOpenGL3_DestroyFontsTexture();
