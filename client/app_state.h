@@ -76,6 +76,8 @@ struct AppState {
     float keep_ratio = 0.5f;
     float halt_radius_m = 0.3f;
     float halt_min_fraction = 0.95f;
+    // A graph label the walk keeps to ("walk", "run"...); "" = any.
+    std::string motion_kind;
     float path_spacing_m = 0.01f;
     float walk_seconds = 12.0f;
     int seed = 1;

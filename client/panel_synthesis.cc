@@ -117,6 +117,31 @@ void DrawSynthesisPanel(AppState& state) {
     }
     ImGui::EndCombo();
   }
+  // Motion kinds: the selected graph's labels (a graph without them has none
+  // to choose; a kind the graph lacks falls back to any).
+  const v1::GraphSummary* summary = nullptr;
+  for (const auto& g : graphs) {
+    if (g.name() == graph) summary = &g;
+  }
+  bool has_kind = false;
+  if (summary != nullptr) {
+    for (const std::string& l : summary->labels())
+      has_kind |= l == s.motion_kind;
+  }
+  if (!has_kind) s.motion_kind.clear();
+  if (ImGui::BeginCombo(
+          "Motion", s.motion_kind.empty() ? "any" : s.motion_kind.c_str())) {
+    if (ImGui::Selectable("any", s.motion_kind.empty())) s.motion_kind.clear();
+    if (summary != nullptr) {
+      for (const std::string& l : summary->labels()) {
+        if (l.empty()) continue;
+        if (ImGui::Selectable(l.c_str(), l == s.motion_kind)) s.motion_kind = l;
+      }
+    }
+    ImGui::EndCombo();
+  }
+  HelpMarker(
+      "Keep the walk to clips of one kind (the graph's labels), or use any.");
   ImGui::SliderFloat("Horizon", &s.horizon_s, 0.25f, 10.0f, "%.2f s");
   HelpMarker(
       "Search depth n of the incremental branch and bound: how far ahead each "

@@ -62,8 +62,18 @@ absl::StatusOr<GraphSources> LoadGraphSources(const GraphSourceOptions& o) {
   }
   std::sort(lines.begin(), lines.end());
   out.info = absl::StrJoin(lines, "\n");
-  if (!o.labels_file.empty()) {
-    MG_ASSIGN_OR_RETURN(out.clip_labels, ReadClipLabels(o.labels_file, names));
+  // The labels' content is part of the record, so a graph cache keyed on it
+  // is rebuilt when they change.
+  if (!o.labels_file.empty() || !o.labels_text.empty()) {
+    std::string text = o.labels_text;
+    std::string name = o.labels_name.empty() ? "labels" : o.labels_name;
+    if (!o.labels_file.empty()) {
+      MG_ASSIGN_OR_RETURN(text, ReadFile(o.labels_file, 16 << 20));
+      name = BaseName(o.labels_file);
+    }
+    MG_ASSIGN_OR_RETURN(out.clip_labels, ParseClipLabels(name, text, names));
+    out.info += absl::StrFormat("\nlabels-source: %s %d %016x", name,
+                                text.size(), Fnv1a64(text));
   }
   return out;
 }
@@ -71,7 +81,13 @@ absl::StatusOr<GraphSources> LoadGraphSources(const GraphSourceOptions& o) {
 absl::StatusOr<std::vector<std::string>> ReadClipLabels(
     const std::string& path, const std::vector<std::string>& names) {
   MG_ASSIGN_OR_RETURN(std::string text, ReadFile(path, 16 << 20));
-  LineScanner s(BaseName(path), text);
+  return ParseClipLabels(BaseName(path), text, names);
+}
+
+absl::StatusOr<std::vector<std::string>> ParseClipLabels(
+    absl::string_view source_name, absl::string_view text,
+    const std::vector<std::string>& names) {
+  LineScanner s(source_name, text);
   std::vector<std::pair<std::string, std::string>> rules;
   while (s.NextNonBlank()) {
     MG_RETURN_IF_ERROR(s.CheckPrintable());
@@ -143,9 +159,11 @@ std::string DescribeBuild(const GraphSourceOptions& s,
       b.alignment == Alignment::kOptimal ? "optimal" : "first_frame");
   absl::StrAppendFormat(&out, "weights: %s\n",
                         b.joint_weights.empty() ? "uniform" : "custom");
-  absl::StrAppendFormat(
-      &out, "labels: %s\n",
-      s.labels_file.empty() ? "none" : BaseName(s.labels_file));
+  absl::StrAppendFormat(&out, "labels: %s\n",
+                        !s.labels_file.empty() ? BaseName(s.labels_file)
+                        : !s.labels_text.empty()
+                            ? (s.labels_name.empty() ? "labels" : s.labels_name)
+                            : std::string("none"));
   absl::StrAppendFormat(
       &out, "pruned: %s\n",
       b.prune ? "largest strongly connected component" : "no");

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "common/clip.h"
 #include "common/graph_build.h"
 
@@ -19,6 +20,10 @@ struct GraphSourceOptions {
   std::string clip_glob;    // Only clips whose name matches (empty: all).
   double fps = 0;           // Resample to this rate; 0 keeps the source rate.
   std::string labels_file;  // Optional "<clip glob> <label>" lines.
+  // The same lines as text, used when labels_file is empty (a server's
+  // built-in labels); labels_name names them in errors and records.
+  std::string labels_text;
+  std::string labels_name;
   double bvh_metres_per_unit = 0.01;
 };
 
@@ -39,6 +44,11 @@ absl::StatusOr<GraphSources> LoadGraphSources(
 // lines.
 absl::StatusOr<std::vector<std::string>> ReadClipLabels(
     const std::string& path, const std::vector<std::string>& clip_names);
+// The same for text already in memory; `source_name` is used as the file
+// name in errors.
+absl::StatusOr<std::vector<std::string>> ParseClipLabels(
+    absl::string_view source_name, absl::string_view text,
+    const std::vector<std::string>& clip_names);
 
 // "name=weight,name=weight" (others 1; "*=w" sets the default). NotFound for
 // unknown joints, InvalidArgument for bad numbers. Empty spec: uniform (returns

@@ -16,7 +16,14 @@ target_link_libraries(motiongraph PRIVATE CLI11::CLI11)
 # motiongraph_server: the gRPC adapter (service, streaming handlers, worker
 # pool, graph registry, Server lifecycle); motiongraph-server: its main.
 find_package(gRPC CONFIG REQUIRED)
+# The built-in clip labels: deploy/graphs/subject16.labels as a string.
+set(MG_LABELS_FILE ${PROJECT_SOURCE_DIR}/deploy/graphs/subject16.labels)
+file(READ ${MG_LABELS_FILE} MG_DEFAULT_LABELS)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${MG_LABELS_FILE})
+configure_file(default_labels.cc.in ${CMAKE_CURRENT_BINARY_DIR}/default_labels.cc
+  @ONLY)
 add_library(motiongraph_server STATIC
+  ${CMAKE_CURRENT_BINARY_DIR}/default_labels.cc
   auth.cc
   frame_encoder.cc
   graph_loader.cc

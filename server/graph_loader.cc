@@ -17,6 +17,7 @@
 #include "common/graph_file.h"
 #include "common/graph_sources.h"
 #include "common/status_macros.h"
+#include "server/default_labels.h"
 
 namespace motiongraph::server {
 namespace {
@@ -116,6 +117,12 @@ absl::StatusOr<MotionGraph> BuildOrLoadCached(const GraphLoadOptions& o,
                          : (fs::path(o.data_dir) / spec.subdir).string();
   sources.clip_glob = spec.clip_glob;
   sources.fps = spec.fps;
+  if (o.labels_file.empty()) {
+    sources.labels_text = kDefaultClipLabels;
+    sources.labels_name = kDefaultClipLabelsName;
+  } else if (o.labels_file != "none") {
+    sources.labels_file = o.labels_file;
+  }
   Log(o, absl::StrCat("graph ", spec.name, ": reading clips '",
                       spec.clip_glob.empty() ? "*" : spec.clip_glob, "' from ",
                       sources.data_dir));

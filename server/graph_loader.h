@@ -53,6 +53,10 @@ struct GraphLoadOptions {
   std::vector<GraphBuildSpec> builds;
   std::string cache_dir;  // Where built graphs are kept.
   int build_threads = 0;  // GraphBuildOptions::threads (0 = all cores).
+  // Clip labels for the graphs built: a "<clip glob> <label>" file, "" for
+  // the built-in subject 16 labels (default_labels.h), "none" for none.
+  // Labelled graphs are pruned per label and searches can keep to a label.
+  std::string labels_file;
   // One progress/result line at a time (no trailing newline).
   std::function<void(const std::string&)> log;
   // Checked between graphs and during builds: true stops loading

@@ -43,6 +43,9 @@ int main(int argc, char** argv) {
   app.add_option("--cache-dir", o.cache_dir,
                  "Built graphs are cached here (default "
                  "$XDG_CACHE_HOME/motiongraph or ~/.cache/motiongraph)");
+  app.add_option("--labels", o.labels_file,
+                 "Clip labels for built graphs: '<clip glob> <label>' lines "
+                 "(default: subject 16's, built in; 'none': unlabelled)");
   app.add_option("--build-threads", o.build_threads,
                  "Threads for graph builds (0 = all cores)")
       ->capture_default_str();

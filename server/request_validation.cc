@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 
 namespace motiongraph::server {
 namespace {
@@ -75,6 +76,32 @@ absl::StatusOr<std::vector<glm::dvec2>> CheckPathPoints(
                         length, limits.max_path_length_m));
   }
   return points;
+}
+
+// Each label must be one the graph's clips carry (ListGraphs labels).
+absl::Status CheckLabels(const motiongraph::v1::SearchParameters& p,
+                         const LoadedGraph& g, SearchOptions* o) {
+  const auto known = g.graph.labels();
+  if (p.labels_size() > 64) {
+    return InvalidArgumentError(StrCat("search.labels has ", p.labels_size(),
+                                       " entries; at most 64 are allowed"));
+  }
+  for (int i = 0; i < p.labels_size(); ++i) {
+    const std::string& label = p.labels(i);
+    if (label.empty() ||
+        std::find(known.begin(), known.end(), label) == known.end()) {
+      std::vector<std::string> names;
+      for (const std::string& k : known) {
+        if (!k.empty()) names.push_back(k);
+      }
+      return InvalidArgumentError(
+          StrCat("search.labels[", i, "] '", label,
+                 "' is not a label of graph '", g.name, "' (its labels: ",
+                 names.empty() ? "none" : absl::StrJoin(names, ", "), ")"));
+    }
+    o->labels.push_back(label);
+  }
+  return absl::OkStatus();
 }
 
 absl::Status CheckSearch(const motiongraph::v1::SearchParameters& p,
@@ -157,6 +184,9 @@ absl::StatusOr<SynthesisPlan> PlanSynthesis(
                                        kMaxPathSpacingM, "] m"));
   }
   SynthesisPlan plan;
+  if (absl::Status s = CheckLabels(r.search(), g, &plan.search); !s.ok()) {
+    return s;
+  }
   if (absl::Status s = CheckSearch(r.search(), limits, &plan.search); !s.ok()) {
     return s;
   }
@@ -208,10 +238,10 @@ absl::StatusOr<RandomWalkPlan> PlanRandomWalk(
   plan.seed = r.seed();
   // The tolerance keeps seconds = frames / rate (the cap itself, say) from
   // rounding up to one frame more than the cap.
-  plan.frames = std::min(
-      limits.max_frames,
-      std::max(1, static_cast<int>(std::ceil(
-                      r.seconds() * g.graph.frame_rate_hz() - 1e-6))));
+  plan.frames =
+      std::min(limits.max_frames,
+               std::max(1, static_cast<int>(std::ceil(
+                               r.seconds() * g.graph.frame_rate_hz() - 1e-6))));
   plan.global_positions = r.include_global_positions();
   return plan;
 }

@@ -175,6 +175,7 @@ absl::Status Server::Start(const Options& options) {
   load.cache_dir =
       options_.cache_dir.empty() ? DefaultCacheDirectory() : options_.cache_dir;
   load.build_threads = options_.build_threads;
+  load.labels_file = options_.labels_file;
   load.log = [](const std::string& line) { LogLine(line); };
   load.stop = &stopping_;
   loader_ = std::thread([this, load = std::move(load)] { Load(load); });

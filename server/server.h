@@ -42,8 +42,9 @@ class Server {
     std::string data_dir;  // Mocap root for builds ("" = MocapDataDirectory()).
     // Built when missing from graphs_dir (default: walk-run).
     std::vector<GraphBuildSpec> builds = {DefaultGraphBuildSpec()};
-    std::string cache_dir;                    // "" = DefaultCacheDirectory().
-    int build_threads = 0;                    // 0 = all cores.
+    std::string cache_dir;    // "" = DefaultCacheDirectory().
+    int build_threads = 0;    // 0 = all cores.
+    std::string labels_file;  // GraphLoadOptions::labels_file ("" built in).
     std::string tls_cert_file, tls_key_file;  // PEM; both or neither.
     std::string auth_token_file;              // "" = no token required.
     ServerLimits limits;

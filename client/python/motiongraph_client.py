@@ -293,6 +293,7 @@ def cmd_circle(args, stub):
     request = pb.SynthesizeRequest(graph=args.graph, client_tag="python-example")
     for x, z in circle_path(args.radius):
         request.path.add(x_m=x, z_m=z)
+    request.search.labels.extend(l for l in args.labels.split(",") if l)
     stream = stub.Synthesize(request, metadata=metadata(args), timeout=args.timeout)
     header, frames, summary, timing = collect(stream)
     if summary.frames != len(frames):
@@ -342,6 +343,7 @@ def main():
     p = verbs.add_parser("circle", help="Follow a circle; write BVH or JSON")
     p.add_argument("--graph", default="walk-run")
     p.add_argument("--radius", type=float, default=1.41, help="metres")
+    p.add_argument("--labels", default="", help="motion kinds to use, e.g. walk (see list)")
     p.add_argument("--out", default="", help="OUT.bvh or OUT.json")
     p = verbs.add_parser("random", help="Seeded random walk; write BVH or JSON")
     p.add_argument("--graph", default="walk-run")

@@ -2,18 +2,20 @@
 # Bakes motion graph files for the container image (the Containerfile's `graphs` stage), with
 # the offline CLI `motiongraph build`.
 #
-#   bake-graphs.sh --mode context|download|none --mocap DIR --out DIR --cli PATH [SPEC...]
+#   bake-graphs.sh --mode context|download|none --mocap DIR --out DIR --cli PATH
+#                  [--labels FILE] [SPEC...]
 #
 # SPEC is the server's --build syntax NAME=SUBDIR:GLOB@FPS; without SPECs, $GRAPHS
 # (space-separated) is used. Each becomes OUT/NAME.mgraph, which the server loads from --graphs
-# instead of building it at start. Modes:
+# instead of building it at start; --labels labels the clips as the server does with its
+# built-in labels (deploy/graphs/subject16.labels), so a baked graph equals a built one. Modes:
 #   context   DIR already holds the mocap (the `mocap` build context); an empty DIR is an error
 #   download  fetch CMU's files into DIR with deploy/fetch-cmu-mocap.sh (checksummed)
 #   none      bake nothing; OUT stays empty (mount graphs or mocap at run time)
 set -euo pipefail
 set -f  # Globs in SPECs are for the mocap loader, not for this shell.
 
-mode="" mocap="" out="" cli=""
+mode="" mocap="" out="" cli="" labels=""
 specs=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -21,13 +23,14 @@ while [ $# -gt 0 ]; do
     --mocap) mocap="$2"; shift ;;
     --out) out="$2"; shift ;;
     --cli) cli="$2"; shift ;;
+    --labels) labels="$2"; shift ;;
     -*) echo "bake-graphs: unknown option '$1'" >&2; exit 2 ;;
     *) specs+=("$1") ;;
   esac
   shift
 done
 [ -n "$mode" ] && [ -n "$mocap" ] && [ -n "$out" ] && [ -n "$cli" ] || {
-  sed -n '2,14p' "$0" >&2; exit 2; }
+  sed -n '2,16p' "$0" >&2; exit 2; }
 if [ "${#specs[@]}" -eq 0 ]; then read -r -a specs <<<"${GRAPHS:-}"; fi
 mkdir -p "$out"
 
@@ -62,6 +65,7 @@ for spec in "${specs[@]}"; do
   fi
   args=(build --data "$data" --fps "$fps" --out "$out/$name.mgraph" --quiet)
   [ -z "$glob" ] || args+=(--clips "$glob")
+  [ -z "$labels" ] || args+=(--labels "$labels")
   echo "bake-graphs: $name from $data ${glob:+clips $glob }at $fps Hz"
   "$cli" "${args[@]}"
 done

@@ -364,6 +364,16 @@ TEST_F(AppControllerTest, PresetKeysReplaceThePathUndoably) {
   EXPECT_TRUE(state_.path.editor.points().empty());
 }
 
+TEST_F(AppControllerTest, MotionKindGoesIntoTheSearchLabels) {
+  ConnectOk();
+  GenerateCircle();
+  EXPECT_EQ(net_.last_synthesize.search().labels_size(), 0) << "any kind";
+  state_.synthesis.motion_kind = "walk";
+  GenerateCircle();
+  ASSERT_EQ(net_.last_synthesize.search().labels_size(), 1);
+  EXPECT_EQ(net_.last_synthesize.search().labels(0), "walk");
+}
+
 TEST_F(AppControllerTest, SpeedKeysKeepTheDirectionAndLeaveZero) {
   PlaybackClock& clock = state_.playback.clock;
   clock.SetSpeed(-1.0);

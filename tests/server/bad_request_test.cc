@@ -65,6 +65,14 @@ std::vector<BadSynthesis> BadSyntheses() {
   }
   {
     auto r = LineRequest(5);
+    r.mutable_search()->add_labels("walk");
+    r.mutable_search()->add_labels("fly");
+    add("unknown label", r, C::INVALID_ARGUMENT,
+        "search.labels[1] 'fly' is not a label of graph 'test' (its labels: "
+        "walk)");
+  }
+  {
+    auto r = LineRequest(5);
     r.mutable_search()->set_keep_ratio(1.5);
     add("keep ratio", r, C::INVALID_ARGUMENT,
         "search.keep_ratio 1.5 is not in (0, 1]");

@@ -128,6 +128,10 @@ TEST_F(LifecycleTest, DefaultsBuildWalkRunIntoTheXdgCacheAndReuseIt) {
     ASSERT_EQ(list.graphs_size(), 1);
     EXPECT_EQ(list.graphs(0).name(), "walk-run");
     EXPECT_EQ(list.graphs(0).clips(), 45);  // walks and runs, no stops
+    // Pruned per label: the runs stay (unlabelled, only the walks' part did).
+    EXPECT_THAT(list.graphs(0).labels(),
+                ::testing::UnorderedElementsAre("", "walk", "run"));
+    EXPECT_GT(list.graphs(0).frames_kept_fraction(), 0.6);
     EXPECT_DOUBLE_EQ(list.graphs(0).frame_rate_hz(), 30);
     (*s)->Signal(SIGINT);
     EXPECT_EQ((*s)->WaitExit(std::chrono::seconds(20)).value_or(-1), 0);

@@ -36,6 +36,11 @@ TEST_F(SynthesisTest, ListGraphsDescribesTheServedGraph) {
   EXPECT_NEAR(g.window_s(), 1.0 / 3.0, 1e-9);
   EXPECT_THAT(g.build_info(), ::testing::HasSubstr("clips: 16_1[1-6]"));
   EXPECT_THAT(g.build_info(), ::testing::HasSubstr("source: 16_15.amc"));
+  // The built-in subject 16 labels: these six trials are walks.
+  EXPECT_THAT(g.labels(), ::testing::Contains("walk"));
+  EXPECT_THAT(
+      g.build_info(),
+      ::testing::HasSubstr("labels-source: subject16.labels (built in)"));
 }
 
 TEST_F(SynthesisTest, GetSkeletonMatchesTheGraphFile) {
@@ -72,6 +77,17 @@ TEST_F(SynthesisTest, GetSkeletonMatchesTheGraphFile) {
 
 // A long line: the search takes long enough that the first chunk must arrive
 // well before the last one is computed.
+TEST_F(SynthesisTest, LabelledSearchFollowsThePath) {
+  StartServer();
+  v1::SynthesizeRequest request = LineRequest(10);
+  request.mutable_search()->add_labels("walk");
+  const StreamResult r = Synthesize(*stub_, request);
+  ASSERT_TRUE(r.status.ok()) << r.status.error_message();
+  ASSERT_TRUE(r.summary);
+  EXPECT_TRUE(r.summary->halted());
+  EXPECT_LT(r.summary->metrics().rms_deviation_m(), 0.05);
+}
+
 TEST_F(SynthesisTest, SynthesizeStreamsFramesInOrderWhileSearching) {
   StartServer();
   constexpr double kLength = 80;
