@@ -17,6 +17,7 @@
 #include "common/bvh_reader.h"
 #include "common/file_io.h"
 #include "tests/util/test_util.h"
+#include "tests/util/text_edit.h"
 
 namespace motiongraph {
 namespace {
@@ -86,37 +87,9 @@ root 4 5 6 0 0 0
 lfemur 10 20 30
 )";
 
-std::string Replace(absl::string_view text, absl::string_view from,
-                    absl::string_view to) {
-  const std::size_t at = text.find(from);
-  EXPECT_NE(at, absl::string_view::npos) << "fixture lacks '" << from << "'";
-  if (at == absl::string_view::npos) return std::string(text);
-  EXPECT_EQ(text.find(from, at + 1), absl::string_view::npos)
-      << "'" << from << "' twice";
-  return absl::StrCat(text.substr(0, at), to, text.substr(at + from.size()));
-}
-
-std::string FirstLines(absl::string_view text, int n) {
-  std::size_t end = 0;
-  for (int i = 0; i < n && end != absl::string_view::npos; ++i)
-    end = text.find('\n', end) + 1;
-  return std::string(text.substr(0, end));
-}
-
-// Line i (from 0) of an LF text ends in ends[i % ends.size()].
-std::string WithLineEnds(absl::string_view text,
-                         std::initializer_list<absl::string_view> ends) {
-  std::string out;
-  std::size_t i = 0;
-  for (char c : text) {
-    if (c == '\n') {
-      absl::StrAppend(&out, *(ends.begin() + (i++ % ends.size())));
-    } else {
-      out.push_back(c);
-    }
-  }
-  return out;
-}
+using testing::FirstLines;
+using testing::Replace;
+using testing::WithLineEnds;
 
 void ExpectSameClip(const Clip& a, const Clip& b) {
   EXPECT_EQ(a.name, b.name);
