@@ -53,6 +53,12 @@ add_executable(motiongraph-server main.cc)
 target_link_libraries(motiongraph-server PRIVATE
   motiongraph_server motiongraph_warnings CLI11::CLI11)
 
+# mg-health-probe: the container image's HEALTHCHECK (a gRPC health client;
+# Debian packages neither grpcurl nor grpc_health_probe).
+add_executable(mg-health-probe health_probe.cc)
+target_link_libraries(mg-health-probe PRIVATE motiongraph_health_proto
+  motiongraph_warnings)
+
 # Python stubs for client/python/motiongraph_client.py and the tests that run
 # it: motiongraph.v1 and grpc.health.v1, generated into the build tree.
 find_program(MG_GRPC_PYTHON_PLUGIN grpc_python_plugin)

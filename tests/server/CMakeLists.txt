@@ -4,28 +4,7 @@
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 
-# C++ stubs of grpc.health.v1 for the health checks (Debian ships only the
-# .proto, in grpc-proto).
-set(MG_HEALTH_ROOT /usr/share/grpc-proto/grpc)
-set(MG_HEALTH_OUT ${CMAKE_CURRENT_BINARY_DIR}/gen)
-set(MG_HEALTH_GEN
-  ${MG_HEALTH_OUT}/health/v1/health.pb.cc
-  ${MG_HEALTH_OUT}/health/v1/health.pb.h
-  ${MG_HEALTH_OUT}/health/v1/health.grpc.pb.cc
-  ${MG_HEALTH_OUT}/health/v1/health.grpc.pb.h)
-file(MAKE_DIRECTORY ${MG_HEALTH_OUT})
-add_custom_command(
-  OUTPUT ${MG_HEALTH_GEN}
-  COMMAND protobuf::protoc -I ${MG_HEALTH_ROOT}
-    --cpp_out=${MG_HEALTH_OUT} --grpc_out=${MG_HEALTH_OUT}
-    --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
-    health/v1/health.proto
-  DEPENDS ${MG_HEALTH_ROOT}/health/v1/health.proto
-  COMMENT "Generating C++ stubs for grpc.health.v1"
-  VERBATIM)
-add_library(motiongraph_health_proto STATIC ${MG_HEALTH_GEN})
-target_include_directories(motiongraph_health_proto PUBLIC ${MG_HEALTH_OUT})
-target_link_libraries(motiongraph_health_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+# motiongraph_health_proto (proto/) gives the C++ health stubs.
 
 add_executable(server_test
   server_unit_test.cc
@@ -61,7 +40,9 @@ target_link_libraries(server_integration_test PRIVATE
 if(TARGET motiongraph_python_stubs)
   add_dependencies(server_integration_test motiongraph_python_stubs)
 endif()
+add_dependencies(server_integration_test mg-health-probe)
 target_compile_definitions(server_integration_test PRIVATE
+  MG_HEALTH_PROBE="$<TARGET_FILE:mg-health-probe>"
   MG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MG_PYTHON_STUBS="${CMAKE_BINARY_DIR}/client/python/gen"
   MG_TEST_BUILD_DIR="${CMAKE_CURRENT_BINARY_DIR}")

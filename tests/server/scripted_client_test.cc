@@ -108,6 +108,26 @@ TEST_F(ScriptedClientTest, PythonClientListsAndWritesACircleBvh) {
   EXPECT_LT(worst, 1e-3f);
 }
 
+// The container image's HEALTHCHECK command: exit 0 SERVING, 2 when nothing
+// answers, 3 for bad usage.
+TEST_F(ScriptedClientTest, HealthProbeExitCodesSayWhatItFound) {
+  StartServer();
+  const std::string probe = MG_HEALTH_PROBE;
+  const CommandResult serving =
+      RunCommand(absl::StrCat(probe, " ", server_->address()));
+  EXPECT_EQ(serving.exit_code, 0) << serving.output;
+  const CommandResult service = RunCommand(absl::StrCat(
+      probe, " ", server_->address(),
+      " --service motiongraph.v1.MotionGraphService --timeout-s 2"));
+  EXPECT_EQ(service.exit_code, 0) << service.output;
+  const CommandResult nobody =
+      RunCommand(absl::StrCat(probe, " 127.0.0.1:9 --timeout-s 1"));
+  EXPECT_EQ(nobody.exit_code, 2) << nobody.output;
+  const CommandResult usage =
+      RunCommand(absl::StrCat(probe, " --timeout-s zero"));
+  EXPECT_EQ(usage.exit_code, 3) << usage.output;
+}
+
 // `npm install @bufbuild/buf` into the build tree (offline from npm's cache
 // here); fails, never skips, when npm is missing.
 TEST_F(ScriptedClientTest, BufCurlReadmeLinesWork) {
