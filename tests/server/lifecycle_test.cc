@@ -220,6 +220,27 @@ TEST_F(LifecycleTest, LoadFailuresAndBadFlagsExitNonZero) {
   auto bad_spec = ServerProcess::Start({"--build", "no-equals-sign"});
   ASSERT_FALSE(bad_spec.ok());
   EXPECT_THAT(bad_spec.status().message(), ::testing::HasSubstr("code 2"));
+
+  auto no_stall = ServerProcess::Start({"--stream-stall-timeout-s", "0"});
+  ASSERT_FALSE(no_stall.ok());
+  EXPECT_THAT(no_stall.status().message(), ::testing::HasSubstr("code 2"));
+  EXPECT_THAT(no_stall.status().message(),
+              ::testing::HasSubstr("--stream-stall-timeout-s 0 must be in"));
+
+  auto endless_drain = ServerProcess::Start({"--drain-timeout-s", "inf"});
+  ASSERT_FALSE(endless_drain.ok());
+  EXPECT_THAT(endless_drain.status().message(), ::testing::HasSubstr("code 2"));
+  EXPECT_THAT(endless_drain.status().message(),
+              ::testing::HasSubstr("--drain-timeout-s must be in [0, 86400]"));
+
+  ScratchDir cache("labels-cache");
+  auto no_labels = ServerProcess::Start(
+      {"--data", DataDir(), "--build", "l=16:16_11@30", "--cache-dir",
+       cache.path(), "--labels", "/nonexistent/kinds.labels"});
+  ASSERT_FALSE(no_labels.ok());
+  EXPECT_THAT(no_labels.status().message(), ::testing::HasSubstr("code 1"));
+  EXPECT_THAT(no_labels.status().message(),
+              ::testing::HasSubstr("/nonexistent/kinds.labels"));
 }
 
 }  // namespace
