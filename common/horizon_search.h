@@ -48,6 +48,8 @@ struct Child {
   bool halted;
   double order;     // mean error per frame: the exploration order
   double last_arc;  // root arc length at the child's last evaluated frame
+  double to_go;     // cost-to-go if the child completes a walk without
+                    // halting, else 0
 };
 
 // One DFS level: a state and its (sorted) children in the shared child stack.
@@ -89,7 +91,7 @@ class HorizonSearch {
     const int frames = std::min(e.num_frames, budget);
     const double c = s.cos_h, sn = s.sin_h;
     const double px = s.pose.position_m.x, pz = s.pose.position_m.y;
-    double err = 0;
+    double err = 0, d2 = 0;
     for (int i = 0; i < frames; ++i) {
       const glm::vec2 l = t_.local_xz[begin + i];
       const double x = px + l.x * c + l.y * sn;
@@ -97,22 +99,24 @@ class HorizonSearch {
       const double arc = s.arc + t_.arc[begin + i];
       const glm::dvec2 q = p_.At(arc);
       const double dx = x - q.x, dz = z - q.y;
-      err += dx * dx + dz * dz;
+      d2 = dx * dx + dz * dz;
+      err += d2;
       if (s.error + err >= bound) return false;
       if (arc >= halt_arc_) {
         const double ex = x - end_.x, ez = z - end_.y;
         if (ex * ex + ez * ez <= halt_r2_) {
-          *out = Child{edge, i + 1, err, true, err / (i + 1), arc};
+          *out = Child{edge, i + 1, err, true, err / (i + 1), arc, 0.0};
           return true;
         }
       }
     }
-    *out = Child{edge,
-                 frames,
-                 err,
-                 false,
-                 err / std::max(1, frames),
-                 s.arc + (frames > 0 ? t_.arc[begin + frames - 1] : 0.0f)};
+    const double last_arc =
+        s.arc + (frames > 0 ? t_.arc[begin + frames - 1] : 0.0f);
+    // A walk this child completes (the horizon is full) is charged its
+    // cost-to-go.
+    const double to_go = frames == budget ? CostToGo(d2) : 0.0;
+    *out = Child{edge,     frames, err, false, err / std::max(1, frames),
+                 last_arc, to_go};
     return true;
   }
 
@@ -123,6 +127,10 @@ class HorizonSearch {
     const int t = std::min(frames, t_.progress_frames);
     return t_.max_progress(t, node) + (frames - t) * t_.max_step_m;
   }
+
+  // Cost-to-go of a walk ending at deviation² d2 (SearchOptions::cost_to_go_s):
+  // the deviation held for cost_to_go_frames_ more frames.
+  double CostToGo(double d2) const { return cost_to_go_frames_ * d2; }
 
   State Next(const State& s, const Child& c) const {
     const GraphEdge& e = g_.edges()[c.edge];
@@ -187,7 +195,7 @@ class HorizonSearch {
     };
     std::size_t next_seed = 0;
     while (true) {
-      Child best{-1, 0, inf, false, inf, 0};
+      Child best{-1, 0, inf, false, inf, 0, 0};
       if (next_seed < seed.size()) {
         const int e = seed[next_seed++];
         if ((s.node >= 0 && g_.edges()[e].from != s.node) || !allowed(e) ||
@@ -205,7 +213,7 @@ class HorizonSearch {
       }
       walk.emplace_back(best.edge, best.frames);
       if (best.halted || s.frames + best.frames >= n_) {
-        const double err = s.error + best.error;
+        const double err = s.error + best.error + best.to_go;
         const bool progressed =
             best.halted || best.last_arc - start.arc >= required_progress_;
         if (progressed && err < best_) {
@@ -252,8 +260,9 @@ class HorizonSearch {
         // A complete walk must have made the minimum progress (or reached the
         // end).
         if (!c.halted && c.last_arc - start_arc_ < required_progress_) continue;
-        if (err < best_) {
-          best_ = err;
+        const double total = err + c.to_go;
+        if (total < best_) {
+          best_ = total;
           best_edges_.clear();
           for (std::size_t i = 1; i < levels_.size(); ++i) {
             best_edges_.push_back({levels_[i].via_edge, levels_[i].via_frames});
@@ -299,6 +308,7 @@ class HorizonSearch {
   double best_ = 0;
   bool best_halted_ = false;
   double required_progress_ = 0;  // metres of arc per horizon (0: none)
+  double cost_to_go_frames_ = 0;  // 0: the plain objective
   bool core_only_ = false;        // only edges into viable nodes
   std::vector<std::uint8_t>
       allowed_;  // per edge, when labels restrict the walk

@@ -122,6 +122,10 @@ absl::StatusOr<SearchResult> SearchPath(
     return absl::InvalidArgumentError(
         "halt_radius_m must be > 0 and halt_min_fraction in [0, 1]");
   }
+  if (!(o.cost_to_go_s >= 0) || o.cost_to_go_s > 60) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("cost_to_go_s ", o.cost_to_go_s, ": expected [0, 60]"));
+  }
   if (o.max_expansions_per_horizon < 1 || !(o.max_cpu_s_per_horizon > 0)) {
     return absl::InvalidArgumentError("search guards must be positive");
   }
@@ -134,6 +138,7 @@ absl::StatusOr<SearchResult> SearchPath(
   const int max_frames = static_cast<int>(std::ceil(max_motion_s * fps));
   SearchResult result;
   HorizonSearch hs(g, t, p, o, n);
+  hs.cost_to_go_frames_ = o.cost_to_go_s * fps;
   // First horizon: any clip segment may start the walk, placed at the path's
   // start and turned so the character's forward direction points along the
   // path.

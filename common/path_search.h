@@ -50,6 +50,13 @@ struct SearchOptions {
   // Cap on generated motion: 0 means 3 s + 3x the time to walk the path at 0.5
   // m/s.
   double max_motion_s = 0;
+  // Cost-to-go (ours, not Kovar's): a walk that fills the horizon without
+  // halting is charged its last frame's squared deviation once per frame of
+  // this many seconds more, as if the deviation it ends with lasted that long.
+  // Without it a horizon's best walk may end far off the path, which the next
+  // horizon inherits; with it a horizon prefers walks that end on the path.
+  // The search stays exact for this objective. 0: Kovar's objective.
+  double cost_to_go_s = 0;
   bool exhaustive =
       false;  // No pruning at all (the reference for tests and benchmarks).
   const std::atomic<bool>* cancel = nullptr;  // Checked between expansions.

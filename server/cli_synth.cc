@@ -166,6 +166,10 @@ void AddSearchOptions(CLI::App* cmd, SearchOptions& o) {
   cmd->add_option("--max-cpu", o.max_cpu_s_per_horizon,
                   "CPU seconds guard per horizon")
       ->capture_default_str();
+  cmd->add_option("--cost-to-go", o.cost_to_go_s,
+                  "Charge a horizon's walk its final deviation for this many "
+                  "seconds more (0: Kovar's objective)")
+      ->capture_default_str();
   cmd->add_flag("--exhaustive", o.exhaustive,
                 "No pruning (reference; exponential)");
 }

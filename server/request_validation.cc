@@ -136,6 +136,12 @@ absl::Status CheckSearch(const motiongraph::v1::SearchParameters& p,
                                        o->halt_min_fraction,
                                        " is not in [0, 1]"));
   }
+  o->cost_to_go_s = p.cost_to_go_s();
+  if (!(o->cost_to_go_s >= 0 && o->cost_to_go_s <= kMaxCostToGoS)) {
+    return InvalidArgumentError(StrCat("search.cost_to_go_s ", o->cost_to_go_s,
+                                       " is not in [0, ", kMaxCostToGoS,
+                                       "] s"));
+  }
   o->max_cpu_s_per_horizon = limits.search_cpu_s_per_horizon;
   return absl::OkStatus();
 }

@@ -27,6 +27,7 @@ inline constexpr double kDefaultPathSpacingM = 0.01;
 inline constexpr double kMinPathSpacingM = 0.001;
 inline constexpr double kMaxPathSpacingM = 1.0;
 inline constexpr double kMaxHaltRadiusM = 10.0;
+inline constexpr double kMaxCostToGoS = 4.0;
 inline constexpr std::size_t kMaxClientTagChars = 64;
 
 struct SynthesisPlan {

@@ -39,7 +39,10 @@ std::vector<glm::dvec2> RandomPath(std::mt19937& rng) {
   }
 }
 
-TEST(PathSearchTest, BranchAndBoundEqualsExhaustiveSearch) {
+// Exact on random graphs, for Kovar's objective and with a cost-to-go.
+class BranchAndBoundTest : public ::testing::TestWithParam<double> {};
+
+TEST_P(BranchAndBoundTest, EqualsExhaustiveSearch) {
   std::mt19937 rng(17);
   int compared = 0;
   for (std::uint32_t seed = 1; seed <= 12; ++seed) {
@@ -55,6 +58,7 @@ TEST(PathSearchTest, BranchAndBoundEqualsExhaustiveSearch) {
       o.horizon_s = 1.2;  // 12 frames: exhaustive search stays small.
       o.keep_ratio = 0.5;
       o.max_motion_s = 8;
+      o.cost_to_go_s = GetParam();
       ASSERT_OK_AND_ASSIGN(SearchResult bb, SearchPath(g, tracks, path, o));
       o.exhaustive = true;
       ASSERT_OK_AND_ASSIGN(SearchResult ex, SearchPath(g, tracks, path, o));
@@ -72,6 +76,9 @@ TEST(PathSearchTest, BranchAndBoundEqualsExhaustiveSearch) {
   }
   EXPECT_GE(compared, 10);
 }
+
+INSTANTIATE_TEST_SUITE_P(CostToGo, BranchAndBoundTest,
+                         ::testing::Values(0.0, 0.5));
 
 TEST(PathSearchTest, ChunksArriveInOrderAndAddUpToTheResult) {
   ASSERT_OK_AND_ASSIGN(BuiltGraph built, SyntheticGraph(3));
@@ -163,6 +170,13 @@ TEST(PathSearchTest, RejectsBadOptions) {
   o.halt_radius_m = -1;
   EXPECT_STATUS(SearchPath(built.graph, tracks, path, o),
                 absl::StatusCode::kInvalidArgument, "halt_radius_m");
+  o = {};
+  o.cost_to_go_s = -0.5;
+  EXPECT_STATUS(SearchPath(built.graph, tracks, path, o),
+                absl::StatusCode::kInvalidArgument, "cost_to_go_s -0.5");
+  o.cost_to_go_s = std::nan("");
+  EXPECT_STATUS(SearchPath(built.graph, tracks, path, o),
+                absl::StatusCode::kInvalidArgument, "cost_to_go_s");
 }
 
 // Root position and heading never jump between consecutive frames, across edge

@@ -90,6 +90,15 @@ TEST_F(RequestValidationTest, RejectsOptionsOutOfRange) {
                 StatusCode::kInvalidArgument,
                 "search.horizon_s inf is not in (0, 4] s");
   r = Line(10);
+  r.mutable_search()->set_cost_to_go_s(-1);
+  EXPECT_STATUS(PlanSynthesis(r, *graph_, limits_),
+                StatusCode::kInvalidArgument,
+                "search.cost_to_go_s -1 is not in [0, 4] s");
+  r = Line(10);
+  r.mutable_search()->set_cost_to_go_s(0.5);
+  ASSERT_OK_AND_ASSIGN(SynthesisPlan plan, PlanSynthesis(r, *graph_, limits_));
+  EXPECT_EQ(plan.search.cost_to_go_s, 0.5);
+  r = Line(10);
   r.mutable_search()->set_horizon_s(4.5);
   EXPECT_STATUS(PlanSynthesis(r, *graph_, limits_),
                 StatusCode::kResourceExhausted, "--max-horizon-s");
