@@ -62,6 +62,10 @@ void ServerMetrics(const v1::StreamSummary& summary, bool random_walk) {
       summary.halted() ? "reached the end" : "did not reach the end";
   if (summary.guard_fired()) flags += ", guard fired";
   if (summary.motion_cap()) flags += ", motion cap";
+  if (summary.overshoot()) {
+    flags += absl::StrFormat(", walked past the path and stopped %.2f m off",
+                             summary.end_distance_m());
+  }
   Row("Outcome", random_walk ? std::string("random walk") : flags);
   Row("Server time", absl::StrFormat("%.3f s", summary.server_wall_s()));
 }

@@ -165,6 +165,8 @@ std::string MetricsToJson(const SynthesisMetrics& m, bool pretty) {
   w.Key("expansions").Int(m.expansions);
   w.Key("halted").Bool(m.halted);
   w.Key("guard_fired").Bool(m.guard_fired);
+  w.Key("overshoot").Bool(m.overshoot);
+  w.Key("end_distance_m").Number(m.end_distance_m);
   w.EndObject();
   return w.str();
 }

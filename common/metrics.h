@@ -82,6 +82,8 @@ struct SynthesisMetrics {
   long long expansions = 0;
   bool halted = false;
   bool guard_fired = false;
+  bool overshoot = false;     // Ended past the path's length, off its end.
+  double end_distance_m = 0;  // Last root to the path's end.
 };
 
 // `motion` is WalkToClip(graph, walk) and `deviations` the squared deviation

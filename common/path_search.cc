@@ -10,6 +10,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "common/horizon_search.h"
+#include "common/rotation.h"
 #include "common/scc.h"
 
 namespace motiongraph {
@@ -122,6 +123,10 @@ absl::StatusOr<SearchResult> SearchPath(
     return absl::InvalidArgumentError(
         "halt_radius_m must be > 0 and halt_min_fraction in [0, 1]");
   }
+  if (!(o.overshoot_m >= 0) || o.overshoot_m > 1000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("overshoot_m ", o.overshoot_m, ": expected [0, 1000]"));
+  }
   if (!(o.cost_to_go_s >= 0) || o.cost_to_go_s > 60) {
     return absl::InvalidArgumentError(
         absl::StrCat("cost_to_go_s ", o.cost_to_go_s, ": expected [0, 60]"));
@@ -161,6 +166,11 @@ absl::StatusOr<SearchResult> SearchPath(
   state.pose.heading_rad = AngleOf(p.TangentAt(0)) - AngleOf(t.forward);
   bool first = true;
   std::vector<int> planned;  // edges the last horizon planned after its commit
+  // Past the path's length: the arc at which the walk last came kCloser nearer
+  // to the end than before, and that distance less kCloser.
+  constexpr double kCloser = 0.05;
+  double closest_m = std::numeric_limits<double>::infinity();
+  double closest_arc = std::numeric_limits<double>::infinity();
   while (true) {
     hs.ResetGuards();
     State start = state;
@@ -215,7 +225,15 @@ absl::StatusOr<SearchResult> SearchPath(
             state.pose.position_m +
             Rotate(state.pose.heading_rad, glm::dvec2(t.local_xz[begin + f]));
         const glm::dvec2 q = p.At(state.arc + t.arc[begin + f]);
-        chunk.error_m2 += glm::dot(r - q, r - q);
+        const double d2 = glm::dot(r - q, r - q);
+        chunk.error_m2 += d2;
+        // Past the path's length the path point is its end: track how close
+        // the walk has come to it.
+        const double arc = state.arc + t.arc[begin + f];
+        if (arc >= p.length_m() && d2 < closest_m * closest_m) {
+          closest_m = std::sqrt(d2) - kCloser;
+          closest_arc = arc;
+        }
       }
       chunk.edges.push_back(placed);
       chunk.num_frames += placed.num_frames;
@@ -246,7 +264,10 @@ absl::StatusOr<SearchResult> SearchPath(
     result.walk.edges.insert(result.walk.edges.end(), chunk.edges.begin(),
                              chunk.edges.end());
     const bool capped = !halted && result.num_frames >= max_frames;
-    chunk.final = halted || capped;
+    const bool overshot = !halted && !capped && o.overshoot_m > 0 &&
+                          state.arc >= closest_arc + o.overshoot_m +
+                                           2 * kPi * (closest_m + kCloser);
+    chunk.final = halted || capped || overshot;
     if (first) result.first_chunk_cpu_s = ThreadCpuSeconds() - cpu0;
     first = false;
     if (on_chunk && !on_chunk(chunk)) {
@@ -261,6 +282,20 @@ absl::StatusOr<SearchResult> SearchPath(
       result.motion_cap = true;
       break;
     }
+    if (overshot) {
+      result.overshoot = true;
+      break;
+    }
+  }
+  if (!result.walk.edges.empty()) {
+    // Where the last committed frame stands (the state is one frame on).
+    const PlacedEdge& last = result.walk.edges.back();
+    const glm::dvec2 r =
+        last.pose.position_m +
+        Rotate(
+            last.pose.heading_rad,
+            glm::dvec2(t.local_xz[t.begin[last.edge] + last.num_frames - 1]));
+    result.end_distance_m = glm::length(r - p.end());
   }
   result.cpu_s = ThreadCpuSeconds() - cpu0;
   return result;

@@ -50,6 +50,14 @@ struct SearchOptions {
   // Cap on generated motion: 0 means 3 s + 3x the time to walk the path at 0.5
   // m/s.
   double max_motion_s = 0;
+  // Past the path's length every path point is its end, and a walker that
+  // cannot get within halt_radius_m of it (it turns too wide) circles it until
+  // the motion cap. So once the root's arc exceeds the path's length, the walk
+  // also ends when its root has travelled this many metres plus one circle
+  // around the end at its closest distance d (2π·d) without coming 5 cm nearer
+  // to the end than d. A walker far off that turns back still gets there. 0: no
+  // such end.
+  double overshoot_m = 1.0;
   // Cost-to-go (ours, not Kovar's): a walk that fills the horizon without
   // halting is charged its last frame's squared deviation once per frame of
   // this many seconds more, as if the deviation it ends with lasted that long.
@@ -87,6 +95,9 @@ struct SearchResult {
   bool expansion_guard = false;  // Some horizon hit max_expansions_per_horizon.
   bool time_guard = false;       // Some horizon hit max_cpu_s_per_horizon.
   bool motion_cap = false;       // Stopped at max_motion_s without halting.
+  bool overshoot = false;     // Ended past the path's length, circling the end
+                              // without getting within halt_radius_m of it.
+  double end_distance_m = 0;  // From the last committed root to the path's end.
   bool cancelled = false;
   std::int64_t expansions = 0;  // Partial walks extended, over all horizons.
   int horizons = 0;

@@ -38,6 +38,16 @@ int Fail(const char* verb, const absl::Status& s) {
   return s.code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
 }
 
+std::string Outcome(const SynthesisMetrics& m) {
+  if (m.halted) return ", reached the end";
+  if (m.overshoot) {
+    return absl::StrFormat(
+        ", walked past the path's length and ended %.2f m from its end",
+        m.end_distance_m);
+  }
+  return ", DID NOT reach the end";
+}
+
 void PrintMetrics(const SynthesisMetrics& m) {
   std::printf("  %d frames (%.2f s at %.0f Hz), %d transitions used\n",
               m.frames, m.duration_s, m.frame_rate_hz, m.transitions_used);
@@ -61,8 +71,7 @@ void PrintMetrics(const SynthesisMetrics& m) {
         "%.2f ms CPU, "
         "%lld expansions%s%s\n",
         m.cpu_s, 1000 * m.cpu_s_per_motion_s, 1000 * m.first_chunk_cpu_s,
-        m.expansions,
-        m.halted ? ", reached the end" : ", DID NOT reach the end",
+        m.expansions, Outcome(m).c_str(),
         m.guard_fired ? ", a search guard fired" : "");
   }
 }
@@ -80,6 +89,8 @@ int Finish(const char* verb, const SynthArgs& args, const MotionGraph& g,
   m.expansions = extra.expansions;
   m.halted = extra.halted;
   m.guard_fired = extra.guard_fired;
+  m.overshoot = extra.overshoot;
+  m.end_distance_m = extra.end_distance_m;
   if (!args.out.empty()) {
     if (absl::Status s = WriteMotionFile(args.out, g.skeleton(), motion);
         !s.ok())
@@ -125,6 +136,8 @@ int RunSynth(const SynthArgs& args) {
   extra.expansions = result->expansions;
   extra.halted = result->halted;
   extra.guard_fired = result->expansion_guard || result->time_guard;
+  extra.overshoot = result->overshoot;
+  extra.end_distance_m = result->end_distance_m;
   const std::vector<double> dev =
       WalkDeviations(*graph, tracks, *path, result->walk);
   if (args.trajectory_s > 0 && !args.quiet) {

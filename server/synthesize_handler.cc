@@ -73,6 +73,8 @@ absl::Status SynthesizeHandler::Produce(const LoadedGraph& g,
   s->set_halted(result->halted);
   s->set_guard_fired(result->expansion_guard || result->time_guard);
   s->set_motion_cap(result->motion_cap);
+  s->set_overshoot(result->overshoot);
+  s->set_end_distance_m(result->end_distance_m);
   s->set_frames(encoder.num_frames());
   if (!queue.Push(std::move(message))) {
     return absl::CancelledError("the stream was closed before the summary");

@@ -286,7 +286,9 @@ def report(header, frames, summary, timing):
           "%d transitions, search CPU %.1f ms%s"
           % (m.rms_deviation_m, m.max_deviation_m, m.avg_footslide_per_transition_frame_m,
              m.transitions_used, 1000 * m.search_cpu_s,
-             ", reached the end" if summary.halted else ""))
+             ", reached the end" if summary.halted else
+             (", circled the end and stopped %.2f m from it" % summary.end_distance_m
+              if summary.overshoot else "")))
 
 
 def cmd_circle(args, stub):

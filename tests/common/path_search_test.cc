@@ -177,6 +177,10 @@ TEST(PathSearchTest, RejectsBadOptions) {
   o.cost_to_go_s = std::nan("");
   EXPECT_STATUS(SearchPath(built.graph, tracks, path, o),
                 absl::StatusCode::kInvalidArgument, "cost_to_go_s");
+  o = {};
+  o.overshoot_m = -1;
+  EXPECT_STATUS(SearchPath(built.graph, tracks, path, o),
+                absl::StatusCode::kInvalidArgument, "overshoot_m -1");
 }
 
 // Root position and heading never jump between consecutive frames, across edge
@@ -271,6 +275,40 @@ TEST(PathSearchTest, FollowsACircleOnRealWalksContinuouslyAndHalts) {
     }
   }
   EXPECT_LT(worst, 1e-4);
+}
+
+// Sharp 120° corners: the walking clips cannot turn tightly enough to get
+// within the halting radius of the end, and past the path's length every path
+// point is the end, so the walk used to circle it until the motion cap (75 s
+// here). It now ends after a circle that comes no closer, and says so.
+TEST(PathSearchTest, AWalkCirclingTheEndIsEnded) {
+  ASSERT_OK_AND_ASSIGN(GraphSources src,
+                       testing::Subject16(testing::kWalkClips, 30.0));
+  ASSERT_OK_AND_ASSIGN(BuiltGraph built,
+                       BuildMotionGraph(*src.db, {}, GraphBuildOptions{}));
+  const EdgeTracks tracks = EdgeTracks::Build(built.graph);
+  ASSERT_OK_AND_ASSIGN(Path path,
+                       Path::FromPolyline(ZigzagPath(2.0, 6, kPi / 3), 0.01));
+  ASSERT_OK_AND_ASSIGN(SearchResult r,
+                       SearchPath(built.graph, tracks, path, SearchOptions{}));
+  const double seconds = r.num_frames / built.graph.frame_rate_hz();
+  std::printf(
+      "[search] zigzag 2 m x 6 at 60 deg: %.1f s, %s, %.2f m from the "
+      "end\n",
+      seconds, r.halted ? "halted" : (r.overshoot ? "circled the end" : "cap"),
+      r.end_distance_m);
+  EXPECT_FALSE(r.motion_cap);
+  EXPECT_TRUE(r.halted || r.overshoot);
+  EXPECT_LT(seconds, 40);
+  EXPECT_LT(r.end_distance_m, 1.0);
+  if (r.halted) EXPECT_LE(r.end_distance_m, 0.3 + 1e-6);
+  // Without the rule the same search runs into the cap.
+  SearchOptions no_rule;
+  no_rule.overshoot_m = 0;
+  ASSERT_OK_AND_ASSIGN(SearchResult old,
+                       SearchPath(built.graph, tracks, path, no_rule));
+  EXPECT_TRUE(old.motion_cap);
+  EXPECT_GT(old.num_frames, r.num_frames);
 }
 
 }  // namespace

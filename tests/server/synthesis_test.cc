@@ -7,6 +7,7 @@
 #include "absl/strings/match.h"
 #include "common/graph_file.h"
 #include "common/kinematics.h"
+#include "common/rotation.h"
 #include "tests/server/server_fixture.h"
 #include "tests/util/test_util.h"
 
@@ -86,6 +87,21 @@ TEST_F(SynthesisTest, LabelledSearchFollowsThePath) {
   ASSERT_TRUE(r.summary);
   EXPECT_TRUE(r.summary->halted());
   EXPECT_LT(r.summary->metrics().rms_deviation_m(), 0.05);
+}
+
+// A path whose end the test graph's veering walks cannot turn tightly enough to
+// reach: the walk circles the end and is ended, and the summary says so.
+TEST_F(SynthesisTest, AWalkCirclingTheEndIsEndedAndReported) {
+  StartServer();
+  const StreamResult r = Synthesize(*stub_, ZigzagRequest(2.0, 6, kPi / 4));
+  ASSERT_TRUE(r.status.ok()) << r.status.error_message();
+  ASSERT_TRUE(r.summary);
+  EXPECT_FALSE(r.summary->halted());
+  EXPECT_FALSE(r.summary->motion_cap());
+  EXPECT_TRUE(r.summary->overshoot());
+  EXPECT_GT(r.summary->end_distance_m(), 0.3);
+  // Without the circling rule it walked until the 75 s motion cap.
+  EXPECT_LT(r.summary->metrics().duration_s(), 40);
 }
 
 TEST_F(SynthesisTest, SynthesizeStreamsFramesInOrderWhileSearching) {

@@ -147,6 +147,11 @@ v1::SynthesizeRequest CircleRequest(double radius_m, const std::string& graph) {
   return FromPoints(CirclePath(radius_m), graph);
 }
 
+v1::SynthesizeRequest ZigzagRequest(double leg_m, int legs, double angle_rad,
+                                    const std::string& graph) {
+  return FromPoints(ZigzagPath(leg_m, legs, angle_rad), graph);
+}
+
 v1::GetServerStatsResponse Stats(Stub& stub, const std::string& token) {
   auto context = MakeContext(std::chrono::seconds(5), token);
   v1::GetServerStatsResponse response;

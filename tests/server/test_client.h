@@ -74,6 +74,8 @@ v1::SynthesizeRequest LineRequest(double length_m,
                                   const std::string& graph = "test");
 v1::SynthesizeRequest CircleRequest(double radius_m,
                                     const std::string& graph = "test");
+v1::SynthesizeRequest ZigzagRequest(double leg_m, int legs, double angle_rad,
+                                    const std::string& graph = "test");
 
 v1::GetServerStatsResponse Stats(Stub& stub, const std::string& token = "");
 std::int64_t CountOf(const v1::GetServerStatsResponse& stats,
