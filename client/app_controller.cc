@@ -282,6 +282,7 @@ absl::Status Generate(AppState& state, NetworkPort& net) {
   search->set_keep_ratio(s.keep_ratio);
   search->set_halt_radius_m(s.halt_radius_m);
   search->set_halt_min_fraction(s.halt_min_fraction);
+  search->set_cost_to_go_s(s.cost_to_go_s);
   if (!s.motion_kind.empty()) search->add_labels(s.motion_kind);
   request.set_client_tag("motiongraph-client");
   const std::uint64_t id = BeginStream(state, net, /*random_walk=*/false);

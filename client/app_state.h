@@ -76,6 +76,7 @@ struct AppState {
     float keep_ratio = 0.5f;
     float halt_radius_m = 0.3f;
     float halt_min_fraction = 0.95f;
+    float cost_to_go_s = 0.0f;  // 0: Kovar's objective
     // A graph label the walk keeps to ("walk", "run"...); "" = any.
     std::string motion_kind;
     float path_spacing_m = 0.01f;

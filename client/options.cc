@@ -65,6 +65,10 @@ std::optional<ClientOptions> ParseClientOptions(int argc, char** argv,
   app.add_option("--keep-ratio", o.keep_ratio, "Share of each horizon kept")
       ->check(CLI::Range(0.01, 1.0))
       ->capture_default_str();
+  app.add_option("--cost-to-go", o.cost_to_go_s,
+                 "Cost-to-go in seconds (0: Kovar's objective)")
+      ->check(CLI::Range(0.0, 4.0))
+      ->capture_default_str();
   app.add_option("--halt-radius", o.halt_radius_m,
                  "Halt within this distance of the end (m)")
       ->capture_default_str();
@@ -181,6 +185,7 @@ absl::Status ApplyOptions(const ClientOptions& options, AppState& state) {
   s.graph = options.graph;
   s.horizon_s = static_cast<float>(options.horizon_s);
   s.keep_ratio = static_cast<float>(options.keep_ratio);
+  s.cost_to_go_s = static_cast<float>(options.cost_to_go_s);
   s.halt_radius_m = static_cast<float>(options.halt_radius_m);
   s.halt_min_fraction = static_cast<float>(options.halt_min_fraction);
   s.seed = options.seed;

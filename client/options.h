@@ -34,6 +34,7 @@ struct ClientOptions {
   double preset_size_m = 0.0;  // 0: DefaultPresetSize().
   double horizon_s = 2.0;
   double keep_ratio = 0.5;
+  double cost_to_go_s = 0.0;
   double halt_radius_m = 0.3;
   double halt_min_fraction = 0.95;
   double random_walk_s =

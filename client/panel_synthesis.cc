@@ -150,6 +150,11 @@ void DrawSynthesisPanel(AppState& state) {
   HelpMarker(
       "Share m of each horizon's best walk that is committed before searching "
       "again.");
+  ImGui::SliderFloat("Cost-to-go", &s.cost_to_go_s, 0.0f, 4.0f, "%.2f s");
+  HelpMarker(
+      "0 is Kovar's objective. Above 0, each horizon's walk is also charged "
+      "the deviation it ends with, held this long: walks end on the path, "
+      "which helps figure-eights and long lines, at 1.5-3x the search time.");
   if (ImGui::TreeNode("Halting and spacing")) {
     ImGui::SliderFloat("Halt radius", &s.halt_radius_m, 0.05f, 2.0f, "%.2f m");
     HelpMarker("The walk stops within this distance of the path's end...");
@@ -165,6 +170,7 @@ void DrawSynthesisPanel(AppState& state) {
       s.keep_ratio = defaults.keep_ratio;
       s.halt_radius_m = defaults.halt_radius_m;
       s.halt_min_fraction = defaults.halt_min_fraction;
+      s.cost_to_go_s = defaults.cost_to_go_s;
       s.path_spacing_m = defaults.path_spacing_m;
     }
     ImGui::TreePop();

@@ -1,7 +1,9 @@
 // `motiongraph sweep`: the seed report's experiments on our data — its Table 1
 // (circle, straight line, a complex path on both graphs) and Tables 3–7
 // (threshold, window size, search depth, keep ratio, resolution on the circle)
-// — written as CSV and as markdown tables.
+// — and our Table 8 (circle radius × build × cost-to-go), written as CSV and
+// as markdown tables.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -32,7 +34,7 @@ struct SweepArgs {
   double fps = 120;
   std::string all_clips = "16_*";
   std::string walk_clips = "16_1[1-9],16_2[0-9],16_3[0-2],16_47,16_58";
-  std::string tables = "1,3,4,5,6,7";
+  std::string tables = "1,3,4,5,6,7,8";
   std::string
       labels_file;  // clip labels; with it, all-clips searches keep to walking
 };
@@ -43,11 +45,21 @@ struct Row {
   int transitions = 0;
 };
 
+// RFC 4180: a field with a comma, quote or line end is quoted, quotes
+// doubled.
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 std::string Csv(const Row& r) {
   const SynthesisMetrics& m = r.m;
   return absl::StrFormat(
       "%s,%s,%s,%s,%s,%.6g,%.6g,%.5f,%.5f,%.6f,%.4f,%.6g,%d,%d,%d,%d,%d\n",
-      r.table, r.graph, r.path, r.parameter, r.value, m.total_path_error_m2,
+      CsvField(r.table), CsvField(r.graph), CsvField(r.path),
+      CsvField(r.parameter), CsvField(r.value), m.total_path_error_m2,
       m.mean_path_error_m2, m.rms_deviation_m, m.rms_cross_track_m,
       m.avg_footslide_per_transition_frame_m, m.cpu_s, m.cpu_s_per_motion_s,
       m.frames, m.transitions_used, r.transitions, m.halted ? 1 : 0,
@@ -108,6 +120,7 @@ class Sweep {
     row.m.cpu_s_per_motion_s =
         row.m.duration_s > 0 ? result->cpu_s / row.m.duration_s : 0;
     row.m.halted = result->halted;
+    row.m.overshoot = result->overshoot;
     row.m.guard_fired = result->expansion_guard || result->time_guard;
     row.transitions = static_cast<int>(e.graph.transitions().size());
     return row;
@@ -133,6 +146,58 @@ GraphBuildOptions SeedBuild() {
   return b;
 }
 
+// Table 8: RMS deviation (cm) per circle radius (rows) and configuration
+// (columns), then each column's mean, worst and footslide.
+std::string RadiusMarkdown(const std::vector<std::string>& columns,
+                           const std::vector<double>& radii,
+                           const std::vector<std::vector<Row>>& cells) {
+  std::string out =
+      "### Table 8 — circle radius (ours; walking clips, RMS deviation in "
+      "cm)\n\n| Radius |";
+  for (const std::string& c : columns) absl::StrAppend(&out, " ", c, " |");
+  out += "\n|---|";
+  for (std::size_t c = 0; c < columns.size(); ++c) out += "---:|";
+  out += "\n";
+  for (std::size_t i = 0; i < radii.size(); ++i) {
+    absl::StrAppendFormat(&out, "| %.2f m |", radii[i]);
+    for (const auto& column : cells) {
+      const SynthesisMetrics& m = column[i].m;
+      absl::StrAppendFormat(&out, " %.2f%s |", 100 * m.rms_deviation_m,
+                            m.halted ? "" : " (no halt)");
+    }
+    out += "\n";
+  }
+  auto summary = [&](const char* name, auto value) {
+    absl::StrAppend(&out, "| ", name, " |");
+    for (const auto& column : cells)
+      absl::StrAppend(&out, " ", value(column), " |");
+    out += "\n";
+  };
+  summary("mean", [](const std::vector<Row>& col) {
+    double sum = 0;
+    for (const Row& r : col) sum += r.m.rms_deviation_m;
+    return absl::StrFormat("%.2f", 100 * sum / col.size());
+  });
+  summary("worst", [](const std::vector<Row>& col) {
+    double worst = 0;
+    for (const Row& r : col) worst = std::max(worst, r.m.rms_deviation_m);
+    return absl::StrFormat("%.2f", 100 * worst);
+  });
+  summary("footslide per transition frame (m)",
+          [](const std::vector<Row>& col) {
+            double sum = 0;
+            for (const Row& r : col)
+              sum += r.m.avg_footslide_per_transition_frame_m;
+            return absl::StrFormat("%.4f", sum / col.size());
+          });
+  summary("CPU per s of motion (ms)", [](const std::vector<Row>& col) {
+    double sum = 0;
+    for (const Row& r : col) sum += r.m.cpu_s_per_motion_s;
+    return absl::StrFormat("%.1f", 1000 * sum / col.size());
+  });
+  return out + "\n";
+}
+
 std::string Markdown(const std::string& title, const std::string& column,
                      const std::vector<Row>& rows) {
   std::string out = absl::StrCat(
@@ -148,7 +213,9 @@ std::string Markdown(const std::string& title, const std::string& column,
         r.m.rms_deviation_m, r.m.rms_cross_track_m,
         r.m.avg_footslide_per_transition_frame_m, r.m.cpu_s,
         1000 * r.m.cpu_s_per_motion_s,
-        r.m.halted ? (r.m.guard_fired ? "yes (guard)" : "yes") : "no");
+        r.m.halted      ? (r.m.guard_fired ? "yes (guard)" : "yes")
+        : r.m.overshoot ? "no (circled the end)"
+                        : "no");
   }
   return out + "\n";
 }
@@ -271,6 +338,36 @@ int RunSweep(SweepArgs a) {
     }
     md += Markdown("Table 7 — distance-map resolution", "Resolution", rows);
   }
+  if (want("8")) {
+    // Ours: how the circle's error depends on its radius, for our default
+    // build and a looser one (more transitions accepted), each with and
+    // without a cost-to-go.
+    GraphBuildOptions loose;
+    loose.max_rms_m = 0.12;
+    loose.min_transition_spacing_s = 0.1;
+    const std::vector<std::pair<std::string, GraphBuildOptions>> builds = {
+        {"rms 0.08 m, spacing 0.2 s (defaults)", GraphBuildOptions{}},
+        {"rms 0.12 m, spacing 0.1 s", loose}};
+    const std::vector<double> radii = {1.30, 1.35, 1.41, 1.45, 1.50, 2.0, 3.0};
+    std::vector<std::string> columns;
+    std::vector<std::vector<Row>> cells;  // [column][radius]
+    for (const auto& [build_name, build] : builds) {
+      for (double to_go : {0.0, 0.5}) {
+        SearchOptions s;
+        s.cost_to_go_s = to_go;
+        columns.push_back(
+            absl::StrFormat("%s, cost-to-go %.1f s", build_name, to_go));
+        cells.emplace_back();
+        for (double r : radii) {
+          cells.back().push_back(run("8", build_name, walks,
+                                     absl::StrFormat("circle r=%.2f m", r),
+                                     CirclePath(r), "cost_to_go_s",
+                                     absl::StrFormat("%.1f", to_go), build, s));
+        }
+      }
+    }
+    md += RadiusMarkdown(columns, radii, cells);
+  }
   std::string csv =
       "table,graph,path,parameter,value,total_path_error_m2,path_error_per_"
       "frame_m2,rms_m,"
@@ -301,8 +398,9 @@ void RegisterSweep(CLI::App& app, Runner& run) {
   auto args = std::make_shared<SweepArgs>();
   CLI::App* cmd =
       app.add_subcommand("sweep",
-                         "Run the seed report's experiments (Tables 1, 3-7) "
-                         "and write CSV + markdown");
+                         "Run the seed report's experiments (Tables 1, 3-7), "
+                         "our circle-radius table (8), and write CSV + "
+                         "markdown");
   cmd->add_option("--data", args->data,
                   "Mocap directory (default $MOTIONGRAPH_DATA)");
   cmd->add_option("--out-dir", args->out_dir, "Where sweep.csv and sweep.md go")

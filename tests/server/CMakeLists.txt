@@ -1,6 +1,7 @@
 # Tests of the server: server_test (the motiongraph_server library in
-# process) and server_integration_test (the real motiongraph-server process on
-# an ephemeral loopback port, driven by C++, Python and buf clients).
+# process), server_integration_test (the real motiongraph-server process on
+# an ephemeral loopback port, driven by C++, Python and buf clients) and
+# cli_tool (the motiongraph command-line tool, tests/server/cli_test.py).
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 
@@ -51,3 +52,10 @@ target_compile_definitions(server_integration_test PRIVATE
 gtest_discover_tests(server_integration_test
   PROPERTIES ENVIRONMENT "MOTIONGRAPH_DATA=${MOTIONGRAPH_DATA}" TIMEOUT 120
   DISCOVERY_TIMEOUT 60)
+
+# The motiongraph command-line tool as a user runs it (build, synth, sweep).
+add_test(NAME cli_tool
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py
+          $<TARGET_FILE:motiongraph> ${MOTIONGRAPH_DATA} ${CMAKE_CURRENT_BINARY_DIR}/cli-work)
+set_tests_properties(cli_tool PROPERTIES TIMEOUT 300
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")

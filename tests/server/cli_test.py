@@ -1,0 +1,94 @@
+#!/usr/bin/env python3
+"""The `motiongraph` command-line tool as a user runs it, on real data.
+
+Usage: cli_test.py MOTIONGRAPH_BINARY MOCAP_DIR WORK_DIR
+
+Builds a small graph, follows paths with `synth` (a circle, a zigzag whose end
+the walks cannot reach, the cost-to-go option, a bad option) and runs the
+circle-radius table of `sweep`, checking exit codes, metrics and messages.
+"""
+import csv
+import json
+import os
+import subprocess
+import sys
+import unittest
+
+BINARY, DATA, WORK = sys.argv[1:4]
+GRAPH = os.path.join(WORK, "cli-walks.mgraph")
+
+
+def run(*args):
+    return subprocess.run([BINARY, *args], capture_output=True, text=True,
+                          timeout=300)
+
+
+class CliTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        os.makedirs(WORK, exist_ok=True)
+        r = run("build", "--data", os.path.join(DATA, "16"), "--clips",
+                "16_1[1-6]", "--fps", "30", "--quiet", "--out", GRAPH)
+        assert r.returncode == 0, r.stderr
+
+    def synth(self, *args):
+        metrics = os.path.join(WORK, "metrics.json")
+        if os.path.exists(metrics):
+            os.remove(metrics)
+        r = run("synth", "--graph", GRAPH, "--metrics", metrics, *args)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(metrics) as f:
+            return r.stdout, json.load(f)
+
+    def test_circle_reaches_the_end(self):
+        out, m = self.synth("--circle", "1.41")
+        self.assertTrue(m["halted"])
+        self.assertFalse(m["overshoot"])
+        self.assertLessEqual(m["end_distance_m"], 0.3 + 1e-6)
+        self.assertIn("reached the end", out)
+
+    def test_cost_to_go_is_accepted_and_still_reaches_the_end(self):
+        _, m = self.synth("--line", "10", "--cost-to-go", "0.5")
+        self.assertTrue(m["halted"])
+        self.assertLess(m["rms_deviation_m"], 0.05)
+
+    def test_a_walk_circling_the_end_is_ended_and_says_so(self):
+        # 90-degree corners every 2 m: these veering walks cannot turn that
+        # tightly, end up circling the end and (before the rule) walked until
+        # the 75 s motion cap.
+        out, m = self.synth("--zigzag", "2,6,45")
+        self.assertFalse(m["halted"])
+        self.assertTrue(m["overshoot"])
+        self.assertGreater(m["end_distance_m"], 0.3)
+        self.assertLess(m["duration_s"], 40)
+        self.assertIn("walked past the path's length and ended", out)
+
+    def test_bad_cost_to_go_is_a_clear_error(self):
+        r = run("synth", "--graph", GRAPH, "--line", "5", "--cost-to-go", "-1")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("cost_to_go_s -1", r.stderr)
+
+    def test_sweep_writes_the_circle_radius_table(self):
+        out_dir = os.path.join(WORK, "sweep")
+        r = run("sweep", "--data", DATA, "--fps", "30", "--tables", "8",
+                "--walk-clips", "16_1[1-6]", "--out-dir", out_dir)
+        self.assertEqual(r.returncode, 0, r.stderr[-2000:])
+        with open(os.path.join(out_dir, "sweep.md")) as f:
+            md = f.read()
+        self.assertIn("Table 8", md)
+        for radius in ("1.30 m", "1.41 m", "3.00 m"):
+            self.assertIn("| %s |" % radius, md)
+        with open(os.path.join(out_dir, "sweep.csv"), newline="") as f:
+            rows = list(csv.reader(f))[1:]
+        # 7 radii x 2 builds x 2 cost-to-go settings.
+        self.assertEqual(len(rows), 28)
+        self.assertTrue(all(row[0] == "8" for row in rows))
+        self.assertEqual({row[4] for row in rows}, {"0.0", "0.5"})
+        self.assertEqual({row[1] for row in rows},
+                         {"rms 0.08 m, spacing 0.2 s (defaults)",
+                          "rms 0.12 m, spacing 0.1 s"})
+        self.assertTrue(all(float(row[7]) > 0 for row in rows))  # RMS, metres
+
+
+if __name__ == "__main__":
+    unittest.main(argv=sys.argv[:1], verbosity=2)
