@@ -4,7 +4,8 @@
 // BM_Follow: CPU time per second of generated motion for the 1.41 m circle,
 // the 14.1 m line and a 3 m figure-eight, on the 24 walking clips and on all 58
 // clips restricted to walking (labels), at the seed's base search parameters
-// (horizon 2 s, keep 50%). BM_VersusExhaustive: branch and bound against
+// (horizon 2 s, keep 50%), with Kovar's objective and with a 0.5 s
+// cost-to-go (cost_to_go_ds = 5). BM_VersusExhaustive: branch and bound against
 // exhaustive search over the same horizon, in one run. Exhaustive search is
 // exponential in the horizon, so the comparison uses short horizons (0.3–0.5 s)
 // where it finishes; the ratio grows quickly with the horizon.
@@ -78,6 +79,7 @@ void BM_Follow(benchmark::State& state) {
       *Path::FromPolyline(PathFor(static_cast<int>(state.range(1))), 0.01);
   SearchOptions o;
   if (state.range(0) == 1) o.labels = {"walk"};
+  o.cost_to_go_s = state.range(2) / 10.0;
   double cpu = 0, motion = 0, rms = 0;
   for (auto _ : state) {
     auto r = SearchPath(g.graph, g.tracks, path, o);
@@ -93,8 +95,8 @@ void BM_Follow(benchmark::State& state) {
   state.counters["rms_m"] = rms;
 }
 BENCHMARK(BM_Follow)
-    ->ArgsProduct({{0, 1}, {0, 1, 2}})
-    ->ArgNames({"graph", "path"})
+    ->ArgsProduct({{0, 1}, {0, 1, 2}, {0, 5}})
+    ->ArgNames({"graph", "path", "cost_to_go_ds"})
     ->Unit(benchmark::kMillisecond);
 
 void BM_VersusExhaustive(benchmark::State& state) {
