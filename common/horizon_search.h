@@ -73,7 +73,8 @@ class HorizonSearch {
         n_(horizon),
         halt_arc_(o.halt_min_fraction * p.length_m()),
         halt_r2_(o.halt_radius_m * o.halt_radius_m),
-        end_(p.end()) {
+        end_(p.end()),
+        cost_to_go_frames_(o.cost_to_go_s * g.frame_rate_hz()) {
     cos_dh_.reserve(g.edges().size());
     sin_dh_.reserve(g.edges().size());
     for (const GraphEdge& e : g.edges()) {
@@ -105,7 +106,13 @@ class HorizonSearch {
       if (arc >= halt_arc_) {
         const double ex = x - end_.x, ez = z - end_.y;
         if (ex * ex + ez * ez <= halt_r2_) {
-          *out = Child{edge, i + 1, err, true, err / (i + 1), arc, 0.0};
+          *out = Child{.edge = edge,
+                       .frames = i + 1,
+                       .error = err,
+                       .halted = true,
+                       .order = err / (i + 1),
+                       .last_arc = arc,
+                       .to_go = 0.0};
           return true;
         }
       }
@@ -115,8 +122,13 @@ class HorizonSearch {
     // A walk this child completes (the horizon is full) is charged its
     // cost-to-go.
     const double to_go = frames == budget ? CostToGo(d2) : 0.0;
-    *out = Child{edge,     frames, err, false, err / std::max(1, frames),
-                 last_arc, to_go};
+    *out = Child{.edge = edge,
+                 .frames = frames,
+                 .error = err,
+                 .halted = false,
+                 .order = err / std::max(1, frames),
+                 .last_arc = last_arc,
+                 .to_go = to_go};
     return true;
   }
 
@@ -195,7 +207,13 @@ class HorizonSearch {
     };
     std::size_t next_seed = 0;
     while (true) {
-      Child best{-1, 0, inf, false, inf, 0, 0};
+      Child best{.edge = -1,
+                 .frames = 0,
+                 .error = inf,
+                 .halted = false,
+                 .order = inf,
+                 .last_arc = 0,
+                 .to_go = 0};
       if (next_seed < seed.size()) {
         const int e = seed[next_seed++];
         if ((s.node >= 0 && g_.edges()[e].from != s.node) || !allowed(e) ||
@@ -308,7 +326,6 @@ class HorizonSearch {
   double best_ = 0;
   bool best_halted_ = false;
   double required_progress_ = 0;  // metres of arc per horizon (0: none)
-  double cost_to_go_frames_ = 0;  // 0: the plain objective
   bool core_only_ = false;        // only edges into viable nodes
   std::vector<std::uint8_t>
       allowed_;  // per edge, when labels restrict the walk
@@ -325,6 +342,8 @@ class HorizonSearch {
   const int n_;
   const double halt_arc_, halt_r2_;
   const glm::dvec2 end_;
+  // SearchOptions::cost_to_go_s in frames (0: Kovar's objective).
+  const double cost_to_go_frames_;
   std::vector<Child> children_;
   std::vector<Level> levels_;
   std::vector<double> cos_dh_, sin_dh_;  // per edge: cos/sin of dheading

@@ -83,7 +83,7 @@ struct SynthesisMetrics {
   bool halted = false;
   bool guard_fired = false;
   bool overshoot = false;     // Ended past the path's length, off its end.
-  double end_distance_m = 0;  // Last root to the path's end.
+  double end_distance_m = 0;  // Last tracked root to the path's end (m).
 };
 
 // `motion` is WalkToClip(graph, walk) and `deviations` the squared deviation

@@ -143,7 +143,6 @@ absl::StatusOr<SearchResult> SearchPath(
   const int max_frames = static_cast<int>(std::ceil(max_motion_s * fps));
   SearchResult result;
   HorizonSearch hs(g, t, p, o, n);
-  hs.cost_to_go_frames_ = o.cost_to_go_s * fps;
   // First horizon: any clip segment may start the walk, placed at the path's
   // start and turned so the character's forward direction points along the
   // path.
@@ -166,11 +165,12 @@ absl::StatusOr<SearchResult> SearchPath(
   state.pose.heading_rad = AngleOf(p.TangentAt(0)) - AngleOf(t.forward);
   bool first = true;
   std::vector<int> planned;  // edges the last horizon planned after its commit
-  // Past the path's length: the arc at which the walk last came kCloser nearer
-  // to the end than before, and that distance less kCloser.
-  constexpr double kCloser = 0.05;
-  double closest_m = std::numeric_limits<double>::infinity();
-  double closest_arc = std::numeric_limits<double>::infinity();
+  // Past the path's length: the root's distance to the end when it last came
+  // kCloserM nearer than before (metres), and its arc then (metres).
+  constexpr double kCloserM = 0.05;
+  constexpr double kNever = std::numeric_limits<double>::infinity();
+  double closest_m = kNever;
+  double closest_arc = kNever;
   while (true) {
     hs.ResetGuards();
     State start = state;
@@ -230,8 +230,9 @@ absl::StatusOr<SearchResult> SearchPath(
         // Past the path's length the path point is its end: track how close
         // the walk has come to it.
         const double arc = state.arc + t.arc[begin + f];
-        if (arc >= p.length_m() && d2 < closest_m * closest_m) {
-          closest_m = std::sqrt(d2) - kCloser;
+        if (arc >= p.length_m() &&
+            (closest_arc == kNever || std::sqrt(d2) <= closest_m - kCloserM)) {
+          closest_m = std::sqrt(d2);
           closest_arc = arc;
         }
       }
@@ -264,9 +265,9 @@ absl::StatusOr<SearchResult> SearchPath(
     result.walk.edges.insert(result.walk.edges.end(), chunk.edges.begin(),
                              chunk.edges.end());
     const bool capped = !halted && result.num_frames >= max_frames;
-    const bool overshot = !halted && !capped && o.overshoot_m > 0 &&
-                          state.arc >= closest_arc + o.overshoot_m +
-                                           2 * kPi * (closest_m + kCloser);
+    const bool overshot =
+        !halted && !capped && o.overshoot_m > 0 && closest_arc != kNever &&
+        state.arc >= closest_arc + o.overshoot_m + 2 * kPi * closest_m;
     chunk.final = halted || capped || overshot;
     if (first) result.first_chunk_cpu_s = ThreadCpuSeconds() - cpu0;
     first = false;

@@ -11,7 +11,10 @@
 // already reaches the best complete walk found (errors only grow, so nothing
 // better is lost). The first keep_ratio·n frames of the best walk (whole edges,
 // at least one) are committed and delivered at once through a callback; the
-// search then continues from where they end.
+// search then continues from where they end. With SearchOptions::cost_to_go_s
+// > 0 a complete walk that does not halt also counts its last frame's squared
+// deviation cost_to_go_s · fps times more, and the search is exact for that
+// objective.
 //
 // Walks that cannot make the minimum progress are infeasible and cut (exactness
 // holds over the feasible walks). Guards: a cap on expansions and on CPU time
@@ -63,7 +66,8 @@ struct SearchOptions {
   // this many seconds more, as if the deviation it ends with lasted that long.
   // Without it a horizon's best walk may end far off the path, which the next
   // horizon inherits; with it a horizon prefers walks that end on the path.
-  // The search stays exact for this objective. 0: Kovar's objective.
+  // The search stays exact for this objective. 0: Kovar's objective; at most
+  // 60 here (the server and the CLI accept up to 4 s).
   double cost_to_go_s = 0;
   bool exhaustive =
       false;  // No pruning at all (the reference for tests and benchmarks).
@@ -95,9 +99,11 @@ struct SearchResult {
   bool expansion_guard = false;  // Some horizon hit max_expansions_per_horizon.
   bool time_guard = false;       // Some horizon hit max_cpu_s_per_horizon.
   bool motion_cap = false;       // Stopped at max_motion_s without halting.
-  bool overshoot = false;     // Ended past the path's length, circling the end
-                              // without getting within halt_radius_m of it.
-  double end_distance_m = 0;  // From the last committed root to the path's end.
+  bool overshoot = false;  // Ended past the path's length, circling the end
+                           // without getting within halt_radius_m of it.
+  // From the last committed frame's tracked root (the raw root unless the
+  // tracks follow a smoothed trajectory) to the path's end, metres.
+  double end_distance_m = 0;
   bool cancelled = false;
   std::int64_t expansions = 0;  // Partial walks extended, over all horizons.
   int horizons = 0;

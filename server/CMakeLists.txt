@@ -5,6 +5,7 @@ add_executable(motiongraph
   cli_main.cc
   cli_paths.cc
   cli_sweep.cc
+  cli_sweep_tables.cc
   cli_synth.cc
   progress_bar.cc
 )

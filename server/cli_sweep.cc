@@ -24,6 +24,7 @@
 #include "common/path_io.h"
 #include "common/path_search.h"
 #include "server/cli_commands.h"
+#include "server/cli_sweep_tables.h"
 
 namespace motiongraph::cli {
 namespace {
@@ -38,33 +39,6 @@ struct SweepArgs {
   std::string
       labels_file;  // clip labels; with it, all-clips searches keep to walking
 };
-
-struct Row {
-  std::string table, graph, path, parameter, value;
-  SynthesisMetrics m;
-  int transitions = 0;
-};
-
-// RFC 4180: a field with a comma, quote or line end is quoted, quotes
-// doubled.
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
-std::string Csv(const Row& r) {
-  const SynthesisMetrics& m = r.m;
-  return absl::StrFormat(
-      "%s,%s,%s,%s,%s,%.6g,%.6g,%.5f,%.5f,%.6f,%.4f,%.6g,%d,%d,%d,%d,%d\n",
-      CsvField(r.table), CsvField(r.graph), CsvField(r.path),
-      CsvField(r.parameter), CsvField(r.value), m.total_path_error_m2,
-      m.mean_path_error_m2, m.rms_deviation_m, m.rms_cross_track_m,
-      m.avg_footslide_per_transition_frame_m, m.cpu_s, m.cpu_s_per_motion_s,
-      m.frames, m.transitions_used, r.transitions, m.halted ? 1 : 0,
-      m.guard_fired ? 1 : 0);
-}
 
 class Sweep {
  public:
@@ -146,80 +120,6 @@ GraphBuildOptions SeedBuild() {
   return b;
 }
 
-// Table 8: RMS deviation (cm) per circle radius (rows) and configuration
-// (columns), then each column's mean, worst and footslide.
-std::string RadiusMarkdown(const std::vector<std::string>& columns,
-                           const std::vector<double>& radii,
-                           const std::vector<std::vector<Row>>& cells) {
-  std::string out =
-      "### Table 8 — circle radius (ours; walking clips, RMS deviation in "
-      "cm)\n\n| Radius |";
-  for (const std::string& c : columns) absl::StrAppend(&out, " ", c, " |");
-  out += "\n|---|";
-  for (std::size_t c = 0; c < columns.size(); ++c) out += "---:|";
-  out += "\n";
-  for (std::size_t i = 0; i < radii.size(); ++i) {
-    absl::StrAppendFormat(&out, "| %.2f m |", radii[i]);
-    for (const auto& column : cells) {
-      const SynthesisMetrics& m = column[i].m;
-      absl::StrAppendFormat(&out, " %.2f%s |", 100 * m.rms_deviation_m,
-                            m.halted ? "" : " (no halt)");
-    }
-    out += "\n";
-  }
-  auto summary = [&](const char* name, auto value) {
-    absl::StrAppend(&out, "| ", name, " |");
-    for (const auto& column : cells)
-      absl::StrAppend(&out, " ", value(column), " |");
-    out += "\n";
-  };
-  summary("mean", [](const std::vector<Row>& col) {
-    double sum = 0;
-    for (const Row& r : col) sum += r.m.rms_deviation_m;
-    return absl::StrFormat("%.2f", 100 * sum / col.size());
-  });
-  summary("worst", [](const std::vector<Row>& col) {
-    double worst = 0;
-    for (const Row& r : col) worst = std::max(worst, r.m.rms_deviation_m);
-    return absl::StrFormat("%.2f", 100 * worst);
-  });
-  summary("footslide per transition frame (m)",
-          [](const std::vector<Row>& col) {
-            double sum = 0;
-            for (const Row& r : col)
-              sum += r.m.avg_footslide_per_transition_frame_m;
-            return absl::StrFormat("%.4f", sum / col.size());
-          });
-  summary("CPU per s of motion (ms)", [](const std::vector<Row>& col) {
-    double sum = 0;
-    for (const Row& r : col) sum += r.m.cpu_s_per_motion_s;
-    return absl::StrFormat("%.1f", 1000 * sum / col.size());
-  });
-  return out + "\n";
-}
-
-std::string Markdown(const std::string& title, const std::string& column,
-                     const std::vector<Row>& rows) {
-  std::string out = absl::StrCat(
-      "### ", title, "\n\n| ", column,
-      " | Total Path Error (m²) | Path Error per Frame (m²) | RMS (m) | "
-      "Cross-track RMS (m) | Footslide per Transition Frame (m) | "
-      "CPU (s) | CPU per s of motion (ms) | Halted |\n"
-      "|---|---:|---:|---:|---:|---:|---:|---:|:-:|\n");
-  for (const Row& r : rows) {
-    absl::StrAppendFormat(
-        &out, "| %s | %.4g | %.4g | %.4f | %.4f | %.4f | %.3f | %.3g | %s |\n",
-        r.value, r.m.total_path_error_m2, r.m.mean_path_error_m2,
-        r.m.rms_deviation_m, r.m.rms_cross_track_m,
-        r.m.avg_footslide_per_transition_frame_m, r.m.cpu_s,
-        1000 * r.m.cpu_s_per_motion_s,
-        r.m.halted      ? (r.m.guard_fired ? "yes (guard)" : "yes")
-        : r.m.overshoot ? "no (circled the end)"
-                        : "no");
-  }
-  return out + "\n";
-}
-
 int RunSweep(SweepArgs a) {
   if (a.data.empty()) a.data = MocapDataDirectory();
   Sweep sweep(a);
@@ -248,6 +148,7 @@ int RunSweep(SweepArgs a) {
       std::fprintf(stderr, "sweep:   failed: %s\n",
                    row.status().ToString().c_str());
       ++failures;
+      r.failed = true;
     } else {
       r = *row;
     }
@@ -368,12 +269,7 @@ int RunSweep(SweepArgs a) {
     }
     md += RadiusMarkdown(columns, radii, cells);
   }
-  std::string csv =
-      "table,graph,path,parameter,value,total_path_error_m2,path_error_per_"
-      "frame_m2,rms_m,"
-      "cross_track_rms_m,footslide_per_transition_frame_m,cpu_s,cpu_per_motion_"
-      "s,frames,"
-      "transitions_used,graph_transitions,halted,guard_fired\n";
+  std::string csv = CsvHeader();
   for (const Row& r : all_rows) csv += Csv(r);
   std::error_code ec;
   std::filesystem::create_directories(a.out_dir, ec);

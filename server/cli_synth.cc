@@ -182,6 +182,7 @@ void AddSearchOptions(CLI::App* cmd, SearchOptions& o) {
   cmd->add_option("--cost-to-go", o.cost_to_go_s,
                   "Charge a horizon's walk its final deviation for this many "
                   "seconds more (0: Kovar's objective)")
+      ->check(CLI::Range(0.0, 4.0))
       ->capture_default_str();
   cmd->add_flag("--exhaustive", o.exhaustive,
                 "No pruning (reference; exponential)");

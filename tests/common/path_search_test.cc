@@ -80,6 +80,51 @@ TEST_P(BranchAndBoundTest, EqualsExhaustiveSearch) {
 INSTANTIATE_TEST_SUITE_P(CostToGo, BranchAndBoundTest,
                          ::testing::Values(0.0, 0.5));
 
+// The cost-to-go changes which walk is best: over one horizon, the walk found
+// with it has the lower augmented objective (error plus the last deviation
+// counted cost_to_go_s · fps more times), the walk found without it the lower
+// plain error, and on some paths the two differ.
+TEST(PathSearchTest, CostToGoChargesTheLastDeviation) {
+  std::mt19937 rng(5);
+  int compared = 0, differ = 0;
+  for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+    auto built = SyntheticGraph(seed);
+    if (!built.ok()) continue;
+    const MotionGraph& g = built->graph;
+    const EdgeTracks tracks = EdgeTracks::Build(g);
+    for (int trial = 0; trial < 3; ++trial) {
+      ASSERT_OK_AND_ASSIGN(Path path,
+                           Path::FromPolyline(RandomPath(rng), 0.01));
+      SearchOptions o;
+      o.horizon_s = 1.2;
+      o.keep_ratio = 1;
+      o.max_motion_s = o.horizon_s;  // One horizon, all of it committed.
+      ASSERT_OK_AND_ASSIGN(SearchResult plain, SearchPath(g, tracks, path, o));
+      o.cost_to_go_s = 0.5;
+      ASSERT_OK_AND_ASSIGN(SearchResult with, SearchPath(g, tracks, path, o));
+      if (plain.halted || with.halted) continue;
+      const double frames = o.cost_to_go_s * g.frame_rate_hz();
+      auto objectives = [&](const SearchResult& r) {
+        const std::vector<double> dev = WalkDeviations(g, tracks, path, r.walk);
+        double sum = 0;
+        for (double d : dev) sum += d;
+        return std::pair{sum, sum + frames * dev.back()};
+      };
+      const auto [plain_error, plain_total] = objectives(plain);
+      const auto [with_error, with_total] = objectives(with);
+      EXPECT_LE(plain_error, with_error + 1e-9) << "seed " << seed;
+      EXPECT_LE(with_total, plain_total + 1e-9) << "seed " << seed;
+      bool same = plain.walk.edges.size() == with.walk.edges.size();
+      for (std::size_t i = 0; same && i < plain.walk.edges.size(); ++i)
+        same = plain.walk.edges[i].edge == with.walk.edges[i].edge;
+      differ += same ? 0 : 1;
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 10);
+  EXPECT_GE(differ, 1);
+}
+
 TEST(PathSearchTest, ChunksArriveInOrderAndAddUpToTheResult) {
   ASSERT_OK_AND_ASSIGN(BuiltGraph built, SyntheticGraph(3));
   const EdgeTracks tracks = EdgeTracks::Build(built.graph);
@@ -298,10 +343,11 @@ TEST(PathSearchTest, AWalkCirclingTheEndIsEnded) {
       seconds, r.halted ? "halted" : (r.overshoot ? "circled the end" : "cap"),
       r.end_distance_m);
   EXPECT_FALSE(r.motion_cap);
-  EXPECT_TRUE(r.halted || r.overshoot);
+  EXPECT_FALSE(r.halted);
+  EXPECT_TRUE(r.overshoot);
   EXPECT_LT(seconds, 40);
+  EXPECT_GT(r.end_distance_m, 0.3);
   EXPECT_LT(r.end_distance_m, 1.0);
-  if (r.halted) EXPECT_LE(r.end_distance_m, 0.3 + 1e-6);
   // Without the rule the same search runs into the cap.
   SearchOptions no_rule;
   no_rule.overshoot_m = 0;

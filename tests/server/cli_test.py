@@ -47,10 +47,14 @@ class CliTest(unittest.TestCase):
         self.assertLessEqual(m["end_distance_m"], 0.3 + 1e-6)
         self.assertIn("reached the end", out)
 
-    def test_cost_to_go_is_accepted_and_still_reaches_the_end(self):
-        _, m = self.synth("--line", "10", "--cost-to-go", "0.5")
+    def test_cost_to_go_changes_the_search_and_still_reaches_the_end(self):
+        _, plain = self.synth("--figure-eight", "3")
+        _, m = self.synth("--figure-eight", "3", "--cost-to-go", "0.5")
         self.assertTrue(m["halted"])
-        self.assertLess(m["rms_deviation_m"], 0.05)
+        # Deterministic search: a different objective, a different walk.
+        self.assertNotEqual(m["total_path_error_m2"],
+                            plain["total_path_error_m2"])
+        self.assertNotEqual(m["expansions"], plain["expansions"])
 
     def test_a_walk_circling_the_end_is_ended_and_says_so(self):
         # 90-degree corners every 2 m: these veering walks cannot turn that
@@ -65,8 +69,9 @@ class CliTest(unittest.TestCase):
 
     def test_bad_cost_to_go_is_a_clear_error(self):
         r = run("synth", "--graph", GRAPH, "--line", "5", "--cost-to-go", "-1")
-        self.assertEqual(r.returncode, 2)
-        self.assertIn("cost_to_go_s -1", r.stderr)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("--cost-to-go", r.stderr)
+        self.assertIn("-1", r.stderr)
 
     def test_sweep_writes_the_circle_radius_table(self):
         out_dir = os.path.join(WORK, "sweep")
