@@ -257,8 +257,11 @@ class HorizonSearch {
     Expand(start, roots);
     levels_.back().child_end = children_.size();
     if (!o_.exhaustive && roots != nullptr) {
-      // First horizon: prime from the most promising start edges.
-      const std::size_t count = std::min<std::size_t>(4, children_.size());
+      // First horizon: prime from the most promising start edges (the first
+      // horizon has every segment as a start and costs most of a search; 256
+      // greedy walks instead of 4 cut its expansions by 20% on the 1.41 m
+      // circle and the 14.1 m line).
+      const std::size_t count = std::min<std::size_t>(256, children_.size());
       std::vector<int> firsts;
       for (std::size_t i = 0; i < count; ++i)
         firsts.push_back(children_[i].edge);
