@@ -16,6 +16,7 @@ add_library(motiongraph_common STATIC
   json.cc
   kinematics.cc
   metrics.cc
+  mirror.cc
   mocap_loader.cc
   motion_io.cc
   motion_graph.cc

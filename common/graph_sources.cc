@@ -9,6 +9,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "common/file_io.h"
+#include "common/mirror.h"
 #include "common/mocap_loader.h"
 #include "common/resample.h"
 #include "common/status_macros.h"
@@ -51,6 +52,11 @@ absl::StatusOr<GraphSources> LoadGraphSources(const GraphSourceOptions& o) {
   };
   MG_RETURN_IF_ERROR(record(m.skeletons[sk].path));
   std::vector<std::string> names;
+  std::vector<int> joint_map;
+  if (o.mirror) {
+    MG_ASSIGN_OR_RETURN(joint_map, MirrorJointMap(out.db->skeleton()));
+  }
+  std::vector<Clip> mirrored;
   for (LoadedClip& c : m.clips) {
     MG_RETURN_IF_ERROR(record(c.clip.source_path));
     Clip clip = std::move(c.clip);
@@ -58,10 +64,14 @@ absl::StatusOr<GraphSources> LoadGraphSources(const GraphSourceOptions& o) {
       MG_ASSIGN_OR_RETURN(clip, ResampleClip(clip, o.fps));
     }
     names.push_back(clip.name);
+    if (o.mirror)
+      mirrored.push_back(MirrorClip(clip, joint_map, clip.name + "_mirror"));
     MG_RETURN_IF_ERROR(out.db->Add(std::move(clip)));
   }
+  for (Clip& clip : mirrored) MG_RETURN_IF_ERROR(out.db->Add(std::move(clip)));
   std::sort(lines.begin(), lines.end());
   out.info = absl::StrJoin(lines, "\n");
+  if (o.mirror) out.info += "\nmirror: every clip also mirrored left-right";
   // The labels' content is part of the record, so a graph cache keyed on it
   // is rebuilt when they change.
   if (!o.labels_file.empty() || !o.labels_text.empty()) {
@@ -72,6 +82,11 @@ absl::StatusOr<GraphSources> LoadGraphSources(const GraphSourceOptions& o) {
       name = BaseName(o.labels_file);
     }
     MG_ASSIGN_OR_RETURN(out.clip_labels, ParseClipLabels(name, text, names));
+    // A mirrored clip is the same kind of motion as its source.
+    if (o.mirror) {
+      for (std::size_t c = 0; c < names.size(); ++c)
+        out.clip_labels.push_back(out.clip_labels[c]);
+    }
     out.info += absl::StrFormat("\nlabels-source: %s %d %016x", name,
                                 text.size(), Fnv1a64(text));
   }

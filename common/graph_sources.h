@@ -25,6 +25,9 @@ struct GraphSourceOptions {
   std::string labels_text;
   std::string labels_name;
   double bvh_metres_per_unit = 0.01;
+  // Also use every clip mirrored left for right ("<name>_mirror", with its
+  // source's label; see mirror.h): twice the motion, turns both ways.
+  bool mirror = false;
 };
 
 struct GraphSources {

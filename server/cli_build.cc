@@ -174,6 +174,8 @@ void RegisterBuild(CLI::App& app, Runner& run) {
                   "Joint weights, e.g. 'head=2,*=1'");
   cmd->add_option("--labels", args->sources.labels_file,
                   "Sidecar of '<clip glob> <label>' lines");
+  cmd->add_flag("--mirror", args->sources.mirror,
+                "Also use every clip mirrored left-right");
   cmd->add_option("--threads", args->build.threads,
                   "Worker threads (0 = all cores)");
   cmd->add_option("--max-segment", args->build.max_segment_s,

@@ -44,19 +44,22 @@ class Sweep {
  public:
   explicit Sweep(const SweepArgs& a) : a_(a) {}
 
-  absl::StatusOr<const GraphSources*> Sources(const std::string& glob) {
-    auto it = sources_.find(glob);
+  absl::StatusOr<const GraphSources*> Sources(const std::string& glob,
+                                              bool mirror) {
+    const std::string key = absl::StrCat(glob, mirror ? "|mirror" : "");
+    auto it = sources_.find(key);
     if (it != sources_.end()) return it->second.get();
     GraphSourceOptions o;
     o.data_dir = a_.data + "/16";
     o.clip_glob = glob;
     o.fps = a_.fps;
     o.labels_file = a_.labels_file;
+    o.mirror = mirror;
     auto s = LoadGraphSources(o);
     if (!s.ok()) return s.status();
     auto ptr = std::make_unique<GraphSources>(*std::move(s));
     const GraphSources* raw = ptr.get();
-    sources_[glob] = std::move(ptr);
+    sources_[key] = std::move(ptr);
     return raw;
   }
 
@@ -64,11 +67,12 @@ class Sweep {
   absl::StatusOr<Row> Run(const std::string& glob,
                           const GraphBuildOptions& build,
                           const std::vector<glm::dvec2>& points,
-                          const SearchOptions& search) {
-    auto src = Sources(glob);
+                          const SearchOptions& search, bool mirror) {
+    auto src = Sources(glob, mirror);
     if (!src.ok()) return src.status();
     const std::string key =
-        absl::StrCat(glob, "|", DescribeBuild({}, build), build.window_s);
+        absl::StrCat(glob, mirror ? "|mirror|" : "|", DescribeBuild({}, build),
+                     build.window_s);
     auto it = graphs_.find(key);
     if (it == graphs_.end()) {
       auto built = BuildMotionGraph(*(*src)->db, (*src)->clip_labels, build);
@@ -138,11 +142,11 @@ int RunSweep(SweepArgs a) {
                  const std::string& glob, const std::string& path_name,
                  const std::vector<glm::dvec2>& pts, const std::string& param,
                  const std::string& value, const GraphBuildOptions& b,
-                 const SearchOptions& s) -> Row {
+                 const SearchOptions& s, bool mirror = false) -> Row {
     std::fprintf(stderr, "sweep: table %s %s %s %s=%s\n", table.c_str(),
                  graph.c_str(), path_name.c_str(), param.c_str(),
                  value.c_str());
-    auto row = sweep.Run(glob, b, pts, s);
+    auto row = sweep.Run(glob, b, pts, s, mirror);
     Row r;
     if (!row.ok()) {
       std::fprintf(stderr, "sweep:   failed: %s\n",
@@ -241,18 +245,24 @@ int RunSweep(SweepArgs a) {
   }
   if (want("8")) {
     // Ours: how the circle's error depends on its radius, for our default
-    // build and a looser one (more transitions accepted), each with and
-    // without a cost-to-go.
+    // build, a looser one (more transitions accepted) and the defaults with
+    // mirrored clips, each with and without a cost-to-go.
     GraphBuildOptions loose;
     loose.max_rms_m = 0.12;
     loose.min_transition_spacing_s = 0.1;
-    const std::vector<std::pair<std::string, GraphBuildOptions>> builds = {
-        {"rms 0.08 m, spacing 0.2 s (defaults)", GraphBuildOptions{}},
-        {"rms 0.12 m, spacing 0.1 s", loose}};
+    struct Variant {
+      std::string name;
+      GraphBuildOptions build;
+      bool mirror;
+    };
+    const std::vector<Variant> builds = {
+        {"rms 0.08 m, spacing 0.2 s (defaults)", GraphBuildOptions{}, false},
+        {"rms 0.12 m, spacing 0.1 s", loose, false},
+        {"defaults + mirrored clips", GraphBuildOptions{}, true}};
     const std::vector<double> radii = {1.30, 1.35, 1.41, 1.45, 1.50, 2.0, 3.0};
     std::vector<std::string> columns;
     std::vector<std::vector<Row>> cells;  // [column][radius]
-    for (const auto& [build_name, build] : builds) {
+    for (const auto& [build_name, build, mirror] : builds) {
       for (double to_go : {0.0, 0.5}) {
         SearchOptions s;
         s.cost_to_go_s = to_go;
@@ -260,10 +270,10 @@ int RunSweep(SweepArgs a) {
             absl::StrFormat("%s, cost-to-go %.1f s", build_name, to_go));
         cells.emplace_back();
         for (double r : radii) {
-          cells.back().push_back(run("8", build_name, walks,
-                                     absl::StrFormat("circle r=%.2f m", r),
-                                     CirclePath(r), "cost_to_go_s",
-                                     absl::StrFormat("%.1f", to_go), build, s));
+          cells.back().push_back(
+              run("8", build_name, walks, absl::StrFormat("circle r=%.2f m", r),
+                  CirclePath(r), "cost_to_go_s", absl::StrFormat("%.1f", to_go),
+                  build, s, mirror));
         }
       }
     }

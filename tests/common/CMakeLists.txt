@@ -9,6 +9,7 @@ add_executable(common_test
   graph_file_test.cc
   json_test.cc
   kinematics_test.cc
+  mirror_test.cc
   mocap_loader_test.cc
   path_io_test.cc
   path_search_test.cc

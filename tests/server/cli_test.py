@@ -73,6 +73,13 @@ class CliTest(unittest.TestCase):
         self.assertIn("--cost-to-go", r.stderr)
         self.assertIn("-1", r.stderr)
 
+    def test_build_mirror_doubles_the_clips(self):
+        out = os.path.join(WORK, "cli-mirror.mgraph")
+        r = run("build", "--data", os.path.join(DATA, "16"), "--clips",
+                "16_1[1-2]", "--fps", "30", "--mirror", "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("clips 4,", r.stdout)
+
     def test_sweep_writes_the_circle_radius_table(self):
         out_dir = os.path.join(WORK, "sweep")
         r = run("sweep", "--data", DATA, "--fps", "30", "--tables", "8",
@@ -85,13 +92,18 @@ class CliTest(unittest.TestCase):
             self.assertIn("| %s |" % radius, md)
         with open(os.path.join(out_dir, "sweep.csv"), newline="") as f:
             rows = list(csv.reader(f))[1:]
-        # 7 radii x 2 builds x 2 cost-to-go settings.
-        self.assertEqual(len(rows), 28)
+        # 7 radii x 3 builds x 2 cost-to-go settings.
+        self.assertEqual(len(rows), 42)
         self.assertTrue(all(row[0] == "8" for row in rows))
         self.assertEqual({row[4] for row in rows}, {"0.0", "0.5"})
         self.assertEqual({row[1] for row in rows},
                          {"rms 0.08 m, spacing 0.2 s (defaults)",
-                          "rms 0.12 m, spacing 0.1 s"})
+                          "rms 0.12 m, spacing 0.1 s",
+                          "defaults + mirrored clips"})
+        # The mirrored build has twice the clips and more transitions.
+        transitions = {row[1]: int(row[14]) for row in rows}
+        self.assertGreater(transitions["defaults + mirrored clips"],
+                           transitions["rms 0.08 m, spacing 0.2 s (defaults)"])
         self.assertTrue(all(float(row[7]) > 0 for row in rows))  # RMS, metres
 
 
