@@ -5,7 +5,8 @@
 // the 14.1 m line and a 3 m figure-eight, on the 24 walking clips and on all 58
 // clips restricted to walking (labels), at the seed's base search parameters
 // (horizon 2 s, keep 50%), with Kovar's objective and with a 0.5 s
-// cost-to-go (cost_to_go_ds = 5). BM_VersusExhaustive: branch and bound against
+// cost-to-go (cost_to_go_ds = 5), and on both graphs with mirrored clips
+// (graph 2, 3). BM_VersusExhaustive: branch and bound against
 // exhaustive search over the same horizon, in one run. Exhaustive search is
 // exponential in the horizon, so the comparison uses short horizons (0.3–0.5 s)
 // where it finishes; the ratio grows quickly with the horizon.
@@ -31,18 +32,21 @@ struct Loaded {
   EdgeTracks tracks;
 };
 
-const Loaded& Graph(
-    int which) {  // 0: 24 walking clips, 1: all 58 clips (labelled)
+// 0: 24 walking clips, 1: all 58 clips (labelled); 2, 3: the same with every
+// clip also mirrored.
+const Loaded& Graph(int which) {
   static std::map<int, std::unique_ptr<Loaded>> cache;
   auto& slot = cache[which];
   if (!slot) {
     GraphSourceOptions o;
     o.data_dir = MocapDataDirectory() + "/16";
     o.fps = 30;
-    if (which == 0) o.clip_glob = "16_1[1-9],16_2[0-9],16_3[0-2],16_47,16_58";
-    if (which == 1)
+    if (which % 2 == 0)
+      o.clip_glob = "16_1[1-9],16_2[0-9],16_3[0-2],16_47,16_58";
+    if (which % 2 == 1)
       o.labels_file = std::string(MOTIONGRAPH_SOURCE_DIR) +
                       "/deploy/graphs/subject16.labels";
+    o.mirror = which >= 2;
     auto src = LoadGraphSources(o);
     if (!src.ok()) {
       std::fprintf(stderr, "search_bench: %s\n",
@@ -78,7 +82,7 @@ void BM_Follow(benchmark::State& state) {
   const Path path =
       *Path::FromPolyline(PathFor(static_cast<int>(state.range(1))), 0.01);
   SearchOptions o;
-  if (state.range(0) == 1) o.labels = {"walk"};
+  if (state.range(0) % 2 == 1) o.labels = {"walk"};
   o.cost_to_go_s = state.range(2) / 10.0;
   double cpu = 0, motion = 0, rms = 0;
   for (auto _ : state) {
@@ -95,7 +99,7 @@ void BM_Follow(benchmark::State& state) {
   state.counters["rms_m"] = rms;
 }
 BENCHMARK(BM_Follow)
-    ->ArgsProduct({{0, 1}, {0, 1, 2}, {0, 5}})
+    ->ArgsProduct({{0, 1, 2, 3}, {0, 1, 2}, {0, 5}})
     ->ArgNames({"graph", "path", "cost_to_go_ds"})
     ->Unit(benchmark::kMillisecond);
 
