@@ -1,10 +1,14 @@
 // Left-right mirroring of clips (see mirror.h).
 #include "common/mirror.h"
 
+#include <algorithm>
 #include <array>
 #include <cctype>
+#include <cmath>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
 
 namespace motiongraph {
 namespace {
@@ -14,14 +18,17 @@ std::string OtherSide(const std::string& name) {
   static constexpr std::array<std::pair<const char*, const char*>, 4> kPairs = {
       {{"Left", "Right"}, {"Right", "Left"}, {"L_", "R_"}, {"R_", "L_"}}};
   for (const auto& [from, to] : kPairs) {
-    const std::string f(from);
-    if (name.size() > f.size() && name.compare(0, f.size(), f) == 0)
-      return to + name.substr(f.size());
+    const absl::string_view f(from);
+    if (name.size() > f.size() && absl::StartsWith(name, f)) {
+      return absl::StrCat(to, absl::string_view(name).substr(f.size()));
+    }
   }
   // ASF: lfemur / rfemur — a side letter before a lower-case name.
   if (name.size() > 1 && (name[0] == 'l' || name[0] == 'r') &&
       std::islower(static_cast<unsigned char>(name[1]))) {
-    return (name[0] == 'l' ? "r" : "l") + name.substr(1);
+    std::string other = name;
+    other[0] = name[0] == 'l' ? 'r' : 'l';
+    return other;
   }
   return "";
 }
@@ -53,6 +60,26 @@ absl::StatusOr<std::vector<int>> MirrorJointMap(const Skeleton& skeleton) {
       return absl::InvalidArgumentError(absl::StrCat(
           "cannot mirror: joint '", skeleton.names()[j], "' pairs with '",
           skeleton.names()[map[j]], "' but their parents do not pair"));
+    }
+  }
+  // A mirrored rotation is written back through the partner's ASF axis and
+  // degrees of freedom (amc_writer), so they must mirror the joint's: axis C
+  // -> (w, x, -y, -z) up to sign, the same channels.
+  for (int j = 0; j < n; ++j) {
+    const int k = map[j];
+    const glm::quat a = skeleton.axes()[j], b = skeleton.axes()[k];
+    const glm::quat m(a.w, a.x, -a.y, -a.z);  // GLM: (w, x, y, z)
+    const bool axes_mirror =
+        std::fabs(std::fabs(glm::dot(m, b)) - 1.0f) < 1e-4f;
+    const auto cj = skeleton.channels(j), ck = skeleton.channels(k);
+    const bool same_channels =
+        cj.size() == ck.size() && std::equal(cj.begin(), cj.end(), ck.begin());
+    if (!axes_mirror || !same_channels) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("cannot mirror: joint '", skeleton.names()[j], "' and '",
+                       skeleton.names()[k], "' have ",
+                       axes_mirror ? "different degrees of freedom"
+                                   : "axes that are not mirror images"));
     }
   }
   return map;

@@ -6,8 +6,10 @@
 // skeleton whose right bones are the reflection of its left ones at rest, the
 // mirrored pose is exact: root (x, y, z) -> (-x, y, z), and every local
 // rotation R -> M R M, which for a unit quaternion (w, x, y, z) is
-// (w, x, -y, -z), taken from the joint's mirror partner. A real skeleton is
-// only nearly symmetric, so limbs end a few millimetres off the exact mirror.
+// (w, x, -y, -z), taken from the joint's mirror partner. The pose is exact
+// when partners' offsets mirror each other and every unpaired joint's offset
+// has x = 0; subject 16 is only nearly symmetric, and its fingertips end up to
+// 3.8 cm off the exact mirror.
 #ifndef MOTIONGRAPH_COMMON_MIRROR_H_
 #define MOTIONGRAPH_COMMON_MIRROR_H_
 
@@ -24,7 +26,9 @@ namespace motiongraph {
 // right one ("l"/"r" before a lower-case ASF name such as lfemur/rfemur,
 // "Left"/"Right", "L_"/"R_"), or the joint itself when it has none (spine,
 // head). InvalidArgument if a partner has a different parent's partner (the
-// two sides are not built alike) or if nothing pairs at all.
+// two sides are not built alike), if partners' ASF axes are not mirror images
+// or their degrees of freedom differ (a mirrored rotation could not be written
+// back as AMC), or if nothing pairs at all.
 absl::StatusOr<std::vector<int>> MirrorJointMap(const Skeleton& skeleton);
 
 // The mirrored clip, named `name` (the source's rate and joint count).

@@ -96,6 +96,19 @@ TEST(MirrorTest, ExactOnASymmetricSkeleton) {
   b.AddJoint({.name = "rfoot",
               .parent = "rleg",
               .offset_m = glm::vec3(-0.03f, -0.4f, 0.1f)});
+  // An unpaired joint (x = 0) between paired ones, with mirrored ASF axes.
+  b.AddJoint({.name = "spine",
+              .parent = "root",
+              .offset_m = glm::vec3(0.0f, 0.3f, -0.02f)});
+  const glm::quat axis = glm::normalize(glm::quat(0.9f, 0.1f, 0.3f, -0.2f));
+  b.AddJoint({.name = "larm",
+              .parent = "spine",
+              .offset_m = glm::vec3(0.2f, 0.1f, 0.0f),
+              .axis = axis});
+  b.AddJoint({.name = "rarm",
+              .parent = "spine",
+              .offset_m = glm::vec3(-0.2f, 0.1f, 0.0f),
+              .axis = glm::quat(axis.w, axis.x, -axis.y, -axis.z)});
   ASSERT_OK_AND_ASSIGN(BuiltSkeleton built, b.Build());
   const Skeleton& sk = built.skeleton;
   ASSERT_OK_AND_ASSIGN(std::vector<int> map, MirrorJointMap(sk));
@@ -121,6 +134,45 @@ TEST(MirrorTest, RefusesSkeletonsWithoutSides) {
   ASSERT_OK_AND_ASSIGN(BuiltSkeleton built, b.Build());
   EXPECT_STATUS(MirrorJointMap(built.skeleton),
                 absl::StatusCode::kInvalidArgument, "no joint names a side");
+}
+
+// Two sides built differently cannot be mirrored, and say why.
+TEST(MirrorTest, RefusesSidesThatAreNotBuiltAlike) {
+  {
+    SkeletonBuilder b("hands");
+    b.AddJoint({.name = "root"});
+    b.AddJoint(
+        {.name = "larm", .parent = "root", .offset_m = glm::vec3(0.2f, 0, 0)});
+    b.AddJoint(
+        {.name = "lhand", .parent = "larm", .offset_m = glm::vec3(0.3f, 0, 0)});
+    b.AddJoint(
+        {.name = "rarm", .parent = "root", .offset_m = glm::vec3(-0.2f, 0, 0)});
+    b.AddJoint({.name = "rhand",
+                .parent = "root",
+                .offset_m = glm::vec3(-0.5f, 0, 0)});
+    ASSERT_OK_AND_ASSIGN(BuiltSkeleton built, b.Build());
+    EXPECT_STATUS(MirrorJointMap(built.skeleton),
+                  absl::StatusCode::kInvalidArgument,
+                  "joint 'lhand' pairs with 'rhand' but their parents do not "
+                  "pair");
+  }
+  {
+    SkeletonBuilder b("axes");
+    b.AddJoint({.name = "root"});
+    const glm::quat axis = glm::normalize(glm::quat(0.9f, 0.1f, 0.3f, -0.2f));
+    b.AddJoint({.name = "larm",
+                .parent = "root",
+                .offset_m = glm::vec3(0.2f, 0, 0),
+                .axis = axis});
+    b.AddJoint({.name = "rarm",
+                .parent = "root",
+                .offset_m = glm::vec3(-0.2f, 0, 0),
+                .axis = axis});
+    ASSERT_OK_AND_ASSIGN(BuiltSkeleton built, b.Build());
+    EXPECT_STATUS(MirrorJointMap(built.skeleton),
+                  absl::StatusCode::kInvalidArgument,
+                  "axes that are not mirror images");
+  }
 }
 
 TEST(MirrorTest, GraphSourcesAddMirroredClipsWithTheirLabels) {
