@@ -230,10 +230,12 @@ absl::StatusOr<SearchResult> SearchPath(
         // Past the path's length the path point is its end: track how close
         // the walk has come to it.
         const double arc = state.arc + t.arc[begin + f];
-        if (arc >= p.length_m() &&
-            (closest_arc == kNever || std::sqrt(d2) <= closest_m - kCloserM)) {
-          closest_m = std::sqrt(d2);
-          closest_arc = arc;
+        if (arc >= p.length_m()) {
+          const double d = std::sqrt(d2);
+          if (closest_arc == kNever || d <= closest_m - kCloserM) {
+            closest_m = d;
+            closest_arc = arc;
+          }
         }
       }
       chunk.edges.push_back(placed);

@@ -4,6 +4,7 @@
 #include "common/path_search.h"
 
 #include <cmath>
+#include <functional>
 #include <random>
 
 #include "common/bvh_reader.h"
@@ -39,41 +40,67 @@ std::vector<glm::dvec2> RandomPath(std::mt19937& rng) {
   }
 }
 
+// One random path on one synthetic graph.
+struct RandomCase {
+  std::uint32_t seed;  // the graph's
+  const MotionGraph& graph;
+  const EdgeTracks& tracks;
+  const Path& path;
+};
+
+// Calls `check` for `trials` random paths on each of the synthetic graphs of
+// seeds 1..12 (some random databases have no accepted transition and are
+// skipped); the paths come from an rng seeded with `path_seed`.
+void ForEachRandomCase(std::uint32_t path_seed, int trials,
+                       const std::function<void(const RandomCase&)>& check) {
+  std::mt19937 rng(path_seed);
+  for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+    auto built = SyntheticGraph(seed);
+    if (!built.ok()) continue;
+    const EdgeTracks tracks = EdgeTracks::Build(built->graph);
+    for (int trial = 0; trial < trials; ++trial) {
+      ASSERT_OK_AND_ASSIGN(Path path,
+                           Path::FromPolyline(RandomPath(rng), 0.01));
+      check(RandomCase{seed, built->graph, tracks, path});
+    }
+  }
+}
+
+bool SameEdges(const Walk& a, const Walk& b) {
+  if (a.edges.size() != b.edges.size()) return false;
+  for (std::size_t i = 0; i < a.edges.size(); ++i) {
+    if (a.edges[i].edge != b.edges[i].edge) return false;
+  }
+  return true;
+}
+
 // Exact on random graphs, for Kovar's objective and with a cost-to-go.
 class BranchAndBoundTest : public ::testing::TestWithParam<double> {};
 
 TEST_P(BranchAndBoundTest, EqualsExhaustiveSearch) {
-  std::mt19937 rng(17);
   int compared = 0;
-  for (std::uint32_t seed = 1; seed <= 12; ++seed) {
-    auto built = SyntheticGraph(seed);
-    if (!built.ok())
-      continue;  // Some random databases have no accepted transition.
-    const MotionGraph& g = built->graph;
-    const EdgeTracks tracks = EdgeTracks::Build(g);
-    for (int trial = 0; trial < 2; ++trial) {
-      ASSERT_OK_AND_ASSIGN(Path path,
-                           Path::FromPolyline(RandomPath(rng), 0.01));
-      SearchOptions o;
-      o.horizon_s = 1.2;  // 12 frames: exhaustive search stays small.
-      o.keep_ratio = 0.5;
-      o.max_motion_s = 8;
-      o.cost_to_go_s = GetParam();
-      ASSERT_OK_AND_ASSIGN(SearchResult bb, SearchPath(g, tracks, path, o));
-      o.exhaustive = true;
-      ASSERT_OK_AND_ASSIGN(SearchResult ex, SearchPath(g, tracks, path, o));
-      EXPECT_FALSE(bb.expansion_guard || bb.time_guard || ex.expansion_guard ||
-                   ex.time_guard);
-      ASSERT_EQ(bb.walk.edges.size(), ex.walk.edges.size()) << "seed " << seed;
-      for (std::size_t i = 0; i < bb.walk.edges.size(); ++i) {
-        EXPECT_EQ(bb.walk.edges[i].edge, ex.walk.edges[i].edge)
-            << "seed " << seed << " edge " << i;
-      }
-      EXPECT_DOUBLE_EQ(bb.total_error_m2, ex.total_error_m2);
-      EXPECT_LE(bb.expansions, ex.expansions);
-      ++compared;
+  ForEachRandomCase(17, 2, [&](const RandomCase& c) {
+    SearchOptions o;
+    o.horizon_s = 1.2;  // 12 frames: exhaustive search stays small.
+    o.keep_ratio = 0.5;
+    o.max_motion_s = 8;
+    o.cost_to_go_s = GetParam();
+    ASSERT_OK_AND_ASSIGN(SearchResult bb,
+                         SearchPath(c.graph, c.tracks, c.path, o));
+    o.exhaustive = true;
+    ASSERT_OK_AND_ASSIGN(SearchResult ex,
+                         SearchPath(c.graph, c.tracks, c.path, o));
+    EXPECT_FALSE(bb.expansion_guard || bb.time_guard || ex.expansion_guard ||
+                 ex.time_guard);
+    ASSERT_EQ(bb.walk.edges.size(), ex.walk.edges.size()) << "seed " << c.seed;
+    for (std::size_t i = 0; i < bb.walk.edges.size(); ++i) {
+      EXPECT_EQ(bb.walk.edges[i].edge, ex.walk.edges[i].edge)
+          << "seed " << c.seed << " edge " << i;
     }
-  }
+    EXPECT_DOUBLE_EQ(bb.total_error_m2, ex.total_error_m2);
+    EXPECT_LE(bb.expansions, ex.expansions);
+    ++compared;
+  });
   EXPECT_GE(compared, 10);
 }
 
@@ -85,42 +112,33 @@ INSTANTIATE_TEST_SUITE_P(CostToGo, BranchAndBoundTest,
 // counted cost_to_go_s · fps more times), the walk found without it the lower
 // plain error, and on some paths the two differ.
 TEST(PathSearchTest, CostToGoChargesTheLastDeviation) {
-  std::mt19937 rng(5);
   int compared = 0, differ = 0;
-  for (std::uint32_t seed = 1; seed <= 12; ++seed) {
-    auto built = SyntheticGraph(seed);
-    if (!built.ok()) continue;
-    const MotionGraph& g = built->graph;
-    const EdgeTracks tracks = EdgeTracks::Build(g);
-    for (int trial = 0; trial < 3; ++trial) {
-      ASSERT_OK_AND_ASSIGN(Path path,
-                           Path::FromPolyline(RandomPath(rng), 0.01));
-      SearchOptions o;
-      o.horizon_s = 1.2;
-      o.keep_ratio = 1;
-      o.max_motion_s = o.horizon_s;  // One horizon, all of it committed.
-      ASSERT_OK_AND_ASSIGN(SearchResult plain, SearchPath(g, tracks, path, o));
-      o.cost_to_go_s = 0.5;
-      ASSERT_OK_AND_ASSIGN(SearchResult with, SearchPath(g, tracks, path, o));
-      if (plain.halted || with.halted) continue;
-      const double frames = o.cost_to_go_s * g.frame_rate_hz();
-      auto objectives = [&](const SearchResult& r) {
-        const std::vector<double> dev = WalkDeviations(g, tracks, path, r.walk);
-        double sum = 0;
-        for (double d : dev) sum += d;
-        return std::pair{sum, sum + frames * dev.back()};
-      };
-      const auto [plain_error, plain_total] = objectives(plain);
-      const auto [with_error, with_total] = objectives(with);
-      EXPECT_LE(plain_error, with_error + 1e-9) << "seed " << seed;
-      EXPECT_LE(with_total, plain_total + 1e-9) << "seed " << seed;
-      bool same = plain.walk.edges.size() == with.walk.edges.size();
-      for (std::size_t i = 0; same && i < plain.walk.edges.size(); ++i)
-        same = plain.walk.edges[i].edge == with.walk.edges[i].edge;
-      differ += same ? 0 : 1;
-      ++compared;
-    }
-  }
+  ForEachRandomCase(5, 3, [&](const RandomCase& c) {
+    SearchOptions o;
+    o.horizon_s = 1.2;
+    o.keep_ratio = 1;
+    o.max_motion_s = o.horizon_s;  // One horizon, all of it committed.
+    ASSERT_OK_AND_ASSIGN(SearchResult plain,
+                         SearchPath(c.graph, c.tracks, c.path, o));
+    o.cost_to_go_s = 0.5;
+    ASSERT_OK_AND_ASSIGN(SearchResult with,
+                         SearchPath(c.graph, c.tracks, c.path, o));
+    if (plain.halted || with.halted) return;
+    const double frames = o.cost_to_go_s * c.graph.frame_rate_hz();
+    auto objectives = [&](const SearchResult& r) {
+      const std::vector<double> dev =
+          WalkDeviations(c.graph, c.tracks, c.path, r.walk);
+      double sum = 0;
+      for (double d : dev) sum += d;
+      return std::pair{sum, sum + frames * dev.back()};
+    };
+    const auto [plain_error, plain_total] = objectives(plain);
+    const auto [with_error, with_total] = objectives(with);
+    EXPECT_LE(plain_error, with_error + 1e-9) << "seed " << c.seed;
+    EXPECT_LE(with_total, plain_total + 1e-9) << "seed " << c.seed;
+    differ += SameEdges(plain.walk, with.walk) ? 0 : 1;
+    ++compared;
+  });
   EXPECT_GE(compared, 10);
   EXPECT_GE(differ, 1);
 }
@@ -226,6 +244,13 @@ TEST(PathSearchTest, RejectsBadOptions) {
   o.overshoot_m = -1;
   EXPECT_STATUS(SearchPath(built.graph, tracks, path, o),
                 absl::StatusCode::kInvalidArgument, "overshoot_m -1");
+  o.overshoot_m = 1001;
+  EXPECT_STATUS(SearchPath(built.graph, tracks, path, o),
+                absl::StatusCode::kInvalidArgument, "overshoot_m 1001");
+  o = {};
+  o.cost_to_go_s = 61;
+  EXPECT_STATUS(SearchPath(built.graph, tracks, path, o),
+                absl::StatusCode::kInvalidArgument, "cost_to_go_s 61");
 }
 
 // Root position and heading never jump between consecutive frames, across edge

@@ -68,10 +68,12 @@ class CliTest(unittest.TestCase):
         self.assertIn("walked past the path's length and ended", out)
 
     def test_bad_cost_to_go_is_a_clear_error(self):
-        r = run("synth", "--graph", GRAPH, "--line", "5", "--cost-to-go", "-1")
-        self.assertNotEqual(r.returncode, 0)
-        self.assertIn("--cost-to-go", r.stderr)
-        self.assertIn("-1", r.stderr)
+        for bad in ("-1", "4.5"):
+            r = run("synth", "--graph", GRAPH, "--line", "5", "--cost-to-go",
+                    bad)
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn("--cost-to-go", r.stderr)
+            self.assertIn(bad, r.stderr)
 
     def test_build_mirror_doubles_the_clips(self):
         out = os.path.join(WORK, "cli-mirror.mgraph")

@@ -95,6 +95,11 @@ TEST_F(RequestValidationTest, RejectsOptionsOutOfRange) {
                 StatusCode::kInvalidArgument,
                 "search.cost_to_go_s -1 is not in [0, 4] s");
   r = Line(10);
+  r.mutable_search()->set_cost_to_go_s(4.5);
+  EXPECT_STATUS(PlanSynthesis(r, *graph_, limits_),
+                StatusCode::kInvalidArgument,
+                "search.cost_to_go_s 4.5 is not in [0, 4] s");
+  r = Line(10);
   r.mutable_search()->set_cost_to_go_s(0.5);
   ASSERT_OK_AND_ASSIGN(SynthesisPlan plan, PlanSynthesis(r, *graph_, limits_));
   EXPECT_EQ(plan.search.cost_to_go_s, 0.5);

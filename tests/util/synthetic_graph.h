@@ -8,6 +8,7 @@
 #include <random>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
 #include "common/graph_build.h"
 #include "common/rotation.h"
 
@@ -28,7 +29,7 @@ inline std::unique_ptr<ClipDatabase> RandomDatabase(std::uint32_t seed,
       wiggle(-0.4, 0.4);
   for (int c = 0; c < clips; ++c) {
     Clip clip;
-    clip.name = "c" + std::to_string(c);
+    clip.name = absl::StrCat("c", c);
     clip.frame_rate_hz = 10;
     clip.num_joints = 2;
     double x = 0, z = 0, h = 0, v = speed(rng), w = turn(rng);
