@@ -133,12 +133,15 @@ void ApplyAction(AppState& state, NetworkPort& net, Action action) {
       ToggleDrive(state, net);
       break;
     case Action::kCancel:
-      // Escape closes what is open first, then cancels the search.
+      // Escape closes what is open first, then ends a drive (as Stop
+      // driving does, so the motion so far is kept) or cancels the search.
       if (state.view.show_help) {
         state.view.show_help = false;
       } else if (state.view.drawing) {
         state.path.editor.CancelStroke();
         state.view.drawing = false;
+      } else if (Driving(state)) {
+        StopDrive(state, net);
       } else {
         CancelStream(state, net);
       }
@@ -250,15 +253,32 @@ void AdvancePlayback(AppState& state, double dt_s) {
   PlaybackClock& clock = state.playback.clock;
   clock.Advance(dt_s);
   const Clip& motion = state.synthesis.stream.motion();
-  if (!state.view.follow || motion.num_frames() == 0) return;
+  std::optional<glm::vec3>& last_root = state.view.follow_last_root;
+  if (!state.view.follow || motion.num_frames() == 0) {
+    last_root.reset();
+    return;
+  }
   const FrameBlend blend = clock.Blend();
   const glm::vec3 root =
       glm::mix(motion.root_positions[blend.frame0],
                motion.root_positions[blend.frame1], blend.alpha);
-  // Critically damped-looking follow: close 1 - e^{-6 dt} of the gap per frame.
+  glm::vec3& target = state.view.camera.target;
+  // The target moves with the character (so a run is not trailed by
+  // speed / rate, 0.6 m at 3.5 m/s), unless playback jumped: a loop, a seek
+  // or a new stream moves the root further than anyone walks in a frame.
+  constexpr float kLargestFollowedStepM = 0.5f;
+  if (last_root.has_value()) {
+    const glm::vec3 step = root - *last_root;
+    if (std::hypot(step.x, step.z) < kLargestFollowedStepM) {
+      target.x += step.x;
+      target.z += step.z;
+    }
+  }
+  last_root = root;
+  // Then close 1 - e^{-6 dt} of the remaining gap per frame (the offset left
+  // when follow is switched on, or after a jump).
   const float k =
       1.0f - static_cast<float>(std::exp(-6.0 * std::max(dt_s, 0.0)));
-  glm::vec3& target = state.view.camera.target;
   target.x += (root.x - target.x) * k;
   target.z += (root.z - target.z) * k;
   target.y += (0.9f - target.y) * k;

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -129,6 +130,10 @@ struct AppState {
     // Width at the viewport's right under the metrics overlay.
     float covered_right_px = 0.0f;
     bool follow = false;  // Camera target tracks the character.
+    // The root where the follow camera last saw it, to carry the target
+    // along with the character's motion (AdvancePlayback); unset after a
+    // jump in playback.
+    std::optional<glm::vec3> follow_last_root;
     bool show_ui = true;
     bool show_help = false;
     bool show_metrics = true;

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "absl/strings/str_format.h"
+#include "client/app_drive.h"
 #include "client/panels.h"
 #include "client/ui_style.h"
 
@@ -166,9 +167,11 @@ void Hint(const AppState& state, const UiLayout& layout) {
   if (!empty_path && !connecting) return;
   ImDrawList* draw = ImGui::GetBackgroundDrawList();
   const std::string text =
-      connecting
-          ? absl::StrFormat("Connecting to %s ...",
-                            state.connection.settings.address)
+      connecting ? absl::StrFormat("Connecting to %s ...",
+                                   state.connection.settings.address)
+      : Driving(state)
+          ? "W A S D or arrows steer  -  Shift runs  -  Space stops  -  "
+            "Esc ends the drive"
           : "Drag on the floor with the left mouse button to draw a path  -  "
             "1-6: presets  -  F1: help";
   const ImVec2 size = ImGui::CalcTextSize(text.c_str());

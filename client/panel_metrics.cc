@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "absl/strings/str_format.h"
+#include "client/app_drive.h"
 #include "client/drive_ui.h"
 #include "client/panels.h"
 #include "client/ui_style.h"
@@ -126,7 +127,9 @@ void DrawMetricsPanel(AppState& state, const UiLayout& layout) {
     } else if (stream.phase() == StreamPhase::kIdle) {
       Row("Motion", "none yet: press Generate");
     } else {
-      Row("Summary", stream.active() ? "when the search ends" : "not received");
+      Row("Summary", !stream.active() ? "not received"
+                     : Driving(state) ? "when the drive ends"
+                                      : "when the search ends");
     }
     const auto ttff = stream.time_to_first_frame_s();
     Row("First frame",
@@ -223,7 +226,10 @@ void DrawTimeline(AppState& state, const UiLayout& layout) {
   ImGui::SameLine();
   ImGui::Checkbox("Follow", &state.view.follow);
   ImGui::SameLine();
-  if (stream.active()) {
+  if (Driving(state)) {
+    ImGui::TextColored(kColorWarn, "Driving: %d frames received",
+                       stream.frames());
+  } else if (stream.active()) {
     ImGui::ProgressBar(static_cast<float>(stream.progress()),
                        ImVec2(button * 3.0f, 0), "search");
     ImGui::SameLine();

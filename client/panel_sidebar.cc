@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_format.h"
 #include "client/app_controller.h"
+#include "client/app_drive.h"
 #include "client/drive_ui.h"
 #include "client/panels.h"
 #include "client/ui_style.h"
@@ -108,8 +109,8 @@ float DrawMainMenu(AppState& state) {
                GenerateBlockedReason(state).empty());
     MenuAction(state, "Random walk", Action::kRandomWalk,
                RandomWalkBlockedReason(state).empty());
-    MenuAction(state, "Cancel search", Action::kCancel,
-               state.synthesis.stream.active());
+    MenuAction(state, Driving(state) ? "Stop driving" : "Cancel search",
+               Action::kCancel, state.synthesis.stream.active());
     ImGui::Separator();
     MenuAction(state, "Play / pause", Action::kPlayPause, has_motion);
     MenuAction(state, "Loop", Action::kToggleLoop, true,

@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_format.h"
 #include "client/app_controller.h"
+#include "client/app_drive.h"
 #include "client/panels.h"
 #include "client/ui_style.h"
 
@@ -17,9 +18,9 @@ constexpr Action kPresetActions[kNumPathPresets] = {
 
 void StreamStatusLine(const AppState& state) {
   const StreamAssembler& stream = state.synthesis.stream;
-  const char* what = state.drive.stream_id != 0 &&
-                             state.drive.stream_id == state.synthesis.stream_id
-                         ? "Drive"
+  const bool drive = state.drive.stream_id != 0 &&
+                    state.drive.stream_id == state.synthesis.stream_id;
+  const char* what = drive                         ? "Drive"
                      : state.synthesis.random_walk ? "Random walk"
                                                    : "Path synthesis";
   switch (stream.phase()) {
@@ -30,8 +31,8 @@ void StreamStatusLine(const AppState& state) {
       ImGui::TextColored(kColorWarn, "%s: waiting for the server...", what);
       return;
     case StreamPhase::kStreaming:
-      ImGui::TextColored(kColorWarn, "%s: searching, %d frames so far", what,
-                         stream.frames());
+      ImGui::TextColored(kColorWarn, "%s: %s, %d frames so far", what,
+                         drive ? "live" : "searching", stream.frames());
       return;
     case StreamPhase::kComplete:
       ImGui::TextColored(kColorOk, "%s: complete, %d frames (%.1f s)", what,
@@ -201,14 +202,21 @@ void DrawSynthesisPanel(AppState& state) {
     ImGui::PushStyleColor(ImGuiCol_ButtonHovered,
                           ImVec4(0.26f, 0.46f, 0.85f, 1.0f));
   }
+  // A drive owns the stream while it runs: it is stopped from the Drive
+  // section, and Generate replaces it with a search (it does not cancel it
+  // from here), so no Cancel button or progress bar belongs to it.
+  const bool driving = Driving(state);
+  const bool searching = s.stream.active() && !driving;
   ActionButton(state, "Generate", Action::kGenerate, blocked.c_str(),
-               ImVec2(s.stream.active() ? full * 0.62f : full, 0));
+               ImVec2(searching ? full * 0.62f : full, 0));
   ImGui::PopStyleColor(colours);
-  if (s.stream.active()) {
+  if (searching) {
     ImGui::SameLine();
     ActionButton(state, "Cancel", Action::kCancel, "", ImVec2(-1, 0));
   }
-  if (s.stream.phase() != StreamPhase::kIdle) {
+  if (driving) {
+    ImGui::TextColored(kColorMuted, "Driving: Stop it in the Drive section");
+  } else if (s.stream.phase() != StreamPhase::kIdle) {
     const double progress = s.stream.progress();
     const std::string overlay =
         s.random_walk

@@ -409,5 +409,21 @@ TEST_F(AppControllerTest, FollowCameraMovesTowardsTheCharacter) {
   EXPECT_NEAR(state_.view.camera.target.x, 50.0f, 0.1f);
 }
 
+TEST_F(AppControllerTest, FollowCameraKeepsUpWithARunningCharacter) {
+  ConnectOk();
+  const std::uint64_t id = GenerateCircle();
+  Deliver(id, Header(30.0));
+  // 0.1 m per frame at 30 Hz: a 3 m/s run along x.
+  Deliver(id, Chunk(0, 300, false, 0.0, 0.1f));
+  state_.view.follow = true;
+  state_.view.camera.target = glm::vec3(0.0f, 0.9f, 0.0f);
+  state_.playback.clock.Play();
+  for (int i = 0; i < 120; ++i) AdvancePlayback(state_, 1.0 / 60.0);
+  const double root_x = 0.1 * 30.0 * state_.playback.clock.time_s();
+  ASSERT_GT(root_x, 5.0);
+  // A plain exponential follow at rate 6/s would trail by 3 / 6 = 0.5 m.
+  EXPECT_NEAR(state_.view.camera.target.x, root_x, 0.05);
+}
+
 }  // namespace
 }  // namespace motiongraph::client

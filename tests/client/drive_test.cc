@@ -155,7 +155,10 @@ TEST(AppDriveTest, ADriveIsASteerStreamThatSendsKeysAndEnds) {
   ASSERT_EQ(net.steer_sent.size(), 1u);
   EXPECT_EQ(net.steer_sent[0].input().label(), "run");
   EXPECT_EQ(net.LastId(Call::kSteerSend), net.LastId(Call::kSteer));
-  StopDrive(state, net);
+  // Escape (the Cancel action) ends a drive as Stop driving does: an end
+  // request, so the motion so far is kept, not a cancelled call.
+  ApplyAction(state, net, Action::kCancel);
+  EXPECT_EQ(net.Count(Call::kCancel), 0);
   ASSERT_EQ(net.steer_sent.size(), 2u);
   EXPECT_TRUE(net.steer_sent[1].has_end());
   // Ending twice sends nothing more; the stream's end stops the drive.

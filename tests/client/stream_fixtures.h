@@ -36,10 +36,11 @@ inline v1::SynthesizeResponse Header(double frame_rate_hz = 30.0) {
   return m;
 }
 
-// Frames [first, first + count); frame f has root (f, 0.9, 0) and identity
-// rotations.
+// Frames [first, first + count); frame f has root (f * root_step_m, 0.9, 0)
+// and identity rotations.
 inline v1::SynthesizeResponse Chunk(int first, int count, bool final = false,
-                                    double progress = 0.0) {
+                                    double progress = 0.0,
+                                    float root_step_m = 1.0f) {
   v1::SynthesizeResponse m;
   v1::FrameChunk* c = m.mutable_chunk();
   c->set_first_frame(first);
@@ -48,7 +49,7 @@ inline v1::SynthesizeResponse Chunk(int first, int count, bool final = false,
   c->set_arc_length_m(first + count);
   for (int f = first; f < first + count; ++f) {
     v1::Frame* frame = c->add_frames();
-    frame->add_root_position_m(static_cast<float>(f));
+    frame->add_root_position_m(static_cast<float>(f) * root_step_m);
     frame->add_root_position_m(0.9f);
     frame->add_root_position_m(0.0f);
     for (int j = 0; j < kJoints; ++j) {
