@@ -24,14 +24,17 @@ inline constexpr NumericParameter kLead{
 
 // Halflife of the critically damped spring that predicts the desired
 // trajectory from the current motion towards the input velocity and facing.
-// Holden's Motion-Matching demo uses 0.27 s; on subject 16's 30 Hz walks 0.2 s
-// turns the root 10° about one frame sooner at the 95th percentile with the
-// same continuity (README, "Driving the character live").
+// Holden's Motion-Matching demo uses 0.27 s. Measured with steer_bench on
+// three graphs (walk-run mirrored and not, all of subject 16, eight BVH
+// takes), 0.15 s turns the root 10° towards a new direction one to four frames
+// sooner at the 95th percentile than 0.27 s and up to two sooner than 0.2 s,
+// with the same largest jump; 0.1 s is no faster on most and makes the raw
+// motion jerkier (README, "Driving the character live").
 inline constexpr NumericParameter kTrajectoryHalflife{
     "trajectory_halflife_s",
     "--trajectory-halflife",
     "s",
-    0.2,
+    0.15,
     0.02,
     2.0,
     false,
