@@ -79,6 +79,8 @@ void MetricsToProto(const SynthesisMetrics& m, motiongraph::v1::Metrics* out) {
   out->set_cleanup_cpu_ms_per_motion_s(m.cleanup_cpu_ms_per_motion_s);
   out->set_cleanup_delay_s(m.cleanup_delay_s);
   out->set_max_rotation_speed_ratio(m.max_rotation_speed_ratio);
+  out->set_max_rotation_speed_over_source_max(
+      m.max_rotation_speed_over_source_max);
   out->set_max_transition_jump_rad_s(m.max_transition_jump_rad_s);
   out->set_source_jump_p99_rad_s(m.source_jump_p99_rad_s);
   out->set_transition_blend(m.transition_blend == "inertialized"

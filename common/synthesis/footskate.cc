@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <ctime>
 #include <glm/geometric.hpp>
 
@@ -51,6 +49,10 @@ FootskateCleaner::FootskateCleaner(const Skeleton& skeleton,
   fade_in_ = AtLeastOneFrame(options.fade_in_s, fps);
   fade_out_ = AtLeastOneFrame(options.fade_out_s, fps);
   target_frames_ = AtLeastOneFrame(options.target_s, fps);
+  shift_decay_ = static_cast<float>(
+      options.root_shift_halflife_s > 0
+          ? std::exp2(-1.0 / (options.root_shift_halflife_s * fps))
+          : 0.0);
   delay_ = FootskateDelayFrames(options, fps);
   merge_gap_ =
       std::min(AtLeastOneFrame(FootContactParams{}.min_gap_s, fps), delay_ + 1);
@@ -256,20 +258,30 @@ FootskateCleaner::LegGoal FootskateCleaner::GoalOf(int l, int f) const {
   return g;
 }
 
-glm::vec3 FootskateCleaner::RootShift(const LegGoal* goals, int n) const {
-  // Alternating projections: each leg whose wanted ankle is out of reach
-  // pulls the root towards it by the excess, in proportion to its lock's
-  // weight (a fading lock lets go of the root as it lets go of the foot; what
-  // it does not pull, the leg's reach clamps).
-  glm::vec3 shift(0.0f);
+glm::vec3 FootskateCleaner::ShiftedAnkle(const LegGoal& g,
+                                         const glm::vec3& shift) {
+  return g.ankle + (1.0f - g.weight) * shift;
+}
+
+glm::vec3 FootskateCleaner::RootShift(const LegGoal* goals, int n,
+                                      const glm::vec3& start) const {
+  // Alternating projections from `start`: each leg whose wanted ankle is out
+  // of reach pulls the root towards it until it is within reach. A fading
+  // lock's ankle goes part of the way with the root (ShiftedAnkle), so as it
+  // lets go of the foot its pull on the root fades too (the excess it sees
+  // shrinks with its weight).
+  glm::vec3 shift = start;
   for (int iter = 0; iter < 8; ++iter) {
     bool moved = false;
     for (int l = 0; l < n; ++l) {
       if (!goals[l].constrained) continue;
-      const glm::vec3 d = goals[l].ankle - (pos_[legs_[l].hip] + shift);
+      const glm::vec3 d =
+          ShiftedAnkle(goals[l], shift) - (pos_[legs_[l].hip] + shift);
       const float len = glm::length(d);
       if (len > goals[l].reach + 1e-6f) {
-        shift += goals[l].weight * d * (1.0f - goals[l].reach / len);
+        // The target moves with the root by 1 − weight, so closing the
+        // excess takes a move of excess / weight.
+        shift += d * (1.0f - goals[l].reach / len) / goals[l].weight;
         moved = true;
       }
     }
@@ -292,11 +304,22 @@ void FootskateCleaner::CleanFrame(const Clip& raw, int f, Clip& out) {
     goals[l] = GoalOf(l, f);
     stats_.constrained_leg_frames += goals[l].constrained;
   }
-  const glm::vec3 shift = RootShift(goals, nl);
-  if (glm::length(shift) > 0) {
+  // The previous move relaxed; below a tenth of a millimetre it is gone.
+  glm::vec3 start = shift_decay_ * previous_shift_;
+  if (glm::length(start) < 1e-4f) start = glm::vec3(0.0f);
+  const glm::vec3 shift = RootShift(goals, nl, start);
+  previous_shift_ = shift;
+  if (glm::length(shift) > 0.0f) {
     root += shift;
     for (glm::vec3& p : pos_) p += shift;
-    ++stats_.root_adjusted_frames;
+    // A free foot rides with the moved root, a locked one stays; between,
+    // in proportion to the lock's weight, so a lock fading in while the root
+    // is moved for the other leg does not snap the foot back by the shift.
+    for (int l = 0; l < nl; ++l) {
+      if (goals[l].constrained) goals[l].ankle = ShiftedAnkle(goals[l], shift);
+    }
+    // Counted from a millimetre (the relaxing tail of a move is smaller).
+    stats_.root_adjusted_frames += glm::length(shift) >= 1e-3f;
     stats_.max_root_shift_m =
         std::max<double>(stats_.max_root_shift_m, glm::length(shift));
   }
@@ -338,30 +361,10 @@ void FootskateCleaner::CleanFrame(const Clip& raw, int f, Clip& out) {
           stats_.max_lock_error_m, glm::length(pos_[leg.toe] - g.toe_lock));
     }
   }
-  if (getenv("MG_DEBUG")) {
-    for (int l = 0; l < nl; ++l) {
-      const LegGoal& g = goals[l];
-      const FootLeg& leg = legs_[l];
-      const Offset a = OffsetAt(ankle_point_[l], f),
-                   t = OffsetAt(toe_point_[l], f);
-      fprintf(
-          stderr,
-          "f %d leg %d wa %.2f wt %.2f ankle_err %.2f toe_err %.2f shift %.2f "
-          "cm |ta-tt| %.4f\n",
-          f, l, a.w, t.w,
-          g.ankle_locked ? 1000 * glm::length(pos_[leg.ankle] - g.ankle_lock)
-                         : -1.0,
-          g.toe_locked ? 1000 * glm::length(pos_[leg.toe] - g.toe_lock) : -1.0,
-          100 * glm::length(shift), glm::length(g.ankle_lock - g.toe_lock));
-    }
-  }
   for (int j = 0; j < nj; ++j) {
     const glm::quat c = glm::normalize(local_[j] * glm::inverse(in[j]));
     const float speed =
         glm::length(AngularVelocity(previous_correction_[j], c, fps_));
-    if (getenv("MG_DEBUG2") && speed > 4.0f)
-      fprintf(stderr, "f %d joint %s correction speed %.2f\n", f,
-              skeleton_.names()[j].c_str(), speed);
     if (f > 0) {
       stats_.max_correction_speed_rad_s[j] =
           std::max(stats_.max_correction_speed_rad_s[j], speed);

@@ -55,6 +55,11 @@ struct FootskateOptions {
   double target_s = 0.05;
   // The knee stays at least this far from straight, radians (5 degrees).
   double min_knee_bend_rad = 0.0872665;
+  // The root, once moved to bring a lock within reach, relaxes back towards
+  // the uncleaned root with this halflife, seconds (while every lock stays
+  // within reach): a move that vanished from one frame to the next would
+  // snap the hips and knees.
+  double root_shift_halflife_s = 0.15;
 };
 
 // Frames a frame waits before it is final: round(fade_in_s · fps) +
@@ -124,7 +129,14 @@ class FootskateCleaner {
   };
   static constexpr int kMaxLegs = 32;
   LegGoal GoalOf(int leg, int f) const;
-  glm::vec3 RootShift(const LegGoal* goals, int num_legs) const;
+  // The root's move this frame: from `start` (the previous frame's move,
+  // relaxed), the least change that brings each lock within reach.
+  glm::vec3 RootShift(const LegGoal* goals, int num_legs,
+                      const glm::vec3& start) const;
+  // The leg's ankle target once the root moves by `shift`: a full lock's
+  // stays, a free ankle's would move with the root, a fading one's in
+  // between by (1 − weight).
+  static glm::vec3 ShiftedAnkle(const LegGoal& g, const glm::vec3& shift);
   struct Offset {
     glm::vec3 d{0.0f};  // Σ w (target − raw), metres.
     float w = 0;        // Σ w, at most 1.
@@ -160,6 +172,10 @@ class FootskateCleaner {
   std::vector<std::size_t> first_pending_;
   // Previous frame's correction per joint (speed statistics).
   std::vector<glm::quat> previous_correction_;
+  // The root's move at the previous cleaned frame (metres), and its decay
+  // per frame.
+  glm::vec3 previous_shift_{0.0f};
+  float shift_decay_ = 0;
   // FK scratch.
   std::vector<glm::vec3> pos_;
   std::vector<glm::quat> local_, global_;

@@ -51,10 +51,20 @@ SourceMotionStats ComputeSourceMotionStats(const MotionGraph& g) {
   st.rotation_speed_p99_rad_s.resize(nj);
   // Jumps of joints that never rotate are zeros: leave them out.
   std::vector<char> rotates(nj, 0);
+  st.rotation_speed_max_rad_s.assign(nj, 0.0f);
+  long long spikes = 0, counted = 0;
   for (int j = 0; j < nj; ++j) {
-    st.rotation_speed_p99_rad_s[j] = Percentile(speeds[j], 0.99);
-    rotates[j] = st.rotation_speed_p99_rad_s[j] > 1e-3f;
+    const float p99 = Percentile(speeds[j], 0.99);
+    st.rotation_speed_p99_rad_s[j] = p99;
+    rotates[j] = p99 > 1e-3f;
+    for (float v : speeds[j]) {
+      st.rotation_speed_max_rad_s[j] =
+          std::max(st.rotation_speed_max_rad_s[j], v);
+      spikes += rotates[j] && v > p99;
+    }
+    if (rotates[j]) counted += static_cast<long long>(speeds[j].size());
   }
+  if (counted > 0) st.rotation_spike_share = double(spikes) / counted;
   std::vector<float> moving;
   moving.reserve(jumps.size());
   for (std::size_t i = 0; i < jumps.size(); ++i) {

@@ -26,6 +26,15 @@ struct SourceMotionStats {
   // Per joint: the 99th percentile of its rotation speed over consecutive
   // frames of the source clips, rad/s (0 for joints that never rotate).
   std::vector<float> rotation_speed_p99_rad_s;
+  // Per joint: the fastest it ever rotates in the source clips, rad/s. A
+  // pop is a joint rotating faster than its own source ever does (the p99
+  // alone is exceeded by the source itself on 1% of frames, by up to 1.6x at
+  // the knees and 16x at the thumbs of subject 16).
+  std::vector<float> rotation_speed_max_rad_s;
+  // Share of rotating joint-frames of the source above their joint's p99
+  // (about 1% by definition): the yardstick for the same share of
+  // synthesized motion (SynthesisMetrics::rotation_spike_share).
+  double rotation_spike_share = 0;
   // The 99th percentile of the velocity jump over every rotating joint and
   // frame of the source clips, rad/s.
   double velocity_jump_p99_rad_s = 0;

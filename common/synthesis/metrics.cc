@@ -153,6 +153,11 @@ void AddSmoothnessNumbers(const MotionGraph& g, const Clip& motion,
       if (st == nullptr) continue;
       const double ratio = glm::length(w) / st->rotation_speed_p99_rad_s[j];
       m.max_rotation_speed_ratio = std::max(m.max_rotation_speed_ratio, ratio);
+      const double over_max = glm::length(w) / st->rotation_speed_max_rad_s[j];
+      if (over_max > m.max_rotation_speed_over_source_max) {
+        m.max_rotation_speed_over_source_max = over_max;
+        m.fastest_joint = j;
+      }
       spikes += ratio > 1.0;
       ++counted;
     }
@@ -162,7 +167,10 @@ void AddSmoothnessNumbers(const MotionGraph& g, const Clip& motion,
     m.max_transition_jump_rad_s =
         std::max<double>(m.max_transition_jump_rad_s, v);
   m.transition_jump_p99_rad_s = Percentile99(jumps);
-  if (st != nullptr) m.source_jump_p99_rad_s = st->velocity_jump_p99_rad_s;
+  if (st != nullptr) {
+    m.source_jump_p99_rad_s = st->velocity_jump_p99_rad_s;
+    m.source_rotation_spike_share = st->rotation_spike_share;
+  }
 }
 
 }  // namespace
@@ -214,6 +222,10 @@ std::string MetricsToJson(const SynthesisMetrics& m, bool pretty) {
   w.Key("skate_speed_m_s").Number(kSkateSpeedMps);
   w.Key("max_rotation_speed_ratio").Number(m.max_rotation_speed_ratio);
   w.Key("rotation_spike_share").Number(m.rotation_spike_share);
+  w.Key("source_rotation_spike_share").Number(m.source_rotation_spike_share);
+  w.Key("max_rotation_speed_over_source_max")
+      .Number(m.max_rotation_speed_over_source_max);
+  w.Key("fastest_joint").Int(m.fastest_joint);
   w.Key("transition_blend").String(m.transition_blend);
   w.Key("max_transition_jump_rad_s").Number(m.max_transition_jump_rad_s);
   w.Key("transition_jump_p99_rad_s").Number(m.transition_jump_p99_rad_s);

@@ -58,7 +58,8 @@ std::string OutcomeLine(const SynthesisMetrics& m) {
   return line;
 }
 
-void PrintMetrics(const SynthesisMetrics& m, bool path) {
+void PrintMetrics(const SynthesisMetrics& m, const Skeleton& skeleton,
+                  bool path) {
   std::printf("  %d frames (%.2f s at %.0f Hz), %d transitions used\n",
               m.frames, m.duration_s, m.frame_rate_hz, m.transitions_used);
   if (path) {
@@ -96,9 +97,13 @@ void PrintMetrics(const SynthesisMetrics& m, bool path) {
   }
   std::printf(
       "  smoothness: rotation speed up to %.2fx the source p99 (%.2f%% of "
-      "joint-frames above it); %s transitions: velocity jump max %.2f, p99 "
-      "%.2f rad/s (source p99 %.2f)\n",
+      "joint-frames above it, the source clips %.2f%%); fastest joint %.2fx "
+      "its fastest in the source (%s); %s transitions: velocity jump "
+      "max %.2f, p99 %.2f rad/s (source p99 %.2f)\n",
       m.max_rotation_speed_ratio, 100 * m.rotation_spike_share,
+      100 * m.source_rotation_spike_share,
+      m.max_rotation_speed_over_source_max,
+      m.fastest_joint >= 0 ? skeleton.names()[m.fastest_joint].c_str() : "-",
       m.transition_blend.c_str(), m.max_transition_jump_rad_s,
       m.transition_jump_p99_rad_s, m.source_jump_p99_rad_s);
   if (path) {
@@ -132,7 +137,7 @@ int Finish(const char* verb, const SynthArgs& args, const MotionGraph& g,
   if (!args.quiet || code != 0) {
     std::printf("%s -> %s\n", verb,
                 args.out.empty() ? "(no output file)" : args.out.c_str());
-    PrintMetrics(result.metrics, path);
+    PrintMetrics(result.metrics, g.skeleton(), path);
   }
   return code;
 }

@@ -56,10 +56,12 @@ def main():
     cm = 100.0
     print("| Path | drift cm/frame before -> after | skate ratio before -> after"
           " | IK error ankle / toe (mm) | root moved (frames, max cm) |"
-          " rotation speed / p99 before -> after | correction / p99 |"
+          " rotation speed / p99 before -> after |"
+          " fastest joint / its source fastest before -> after |"
+          " correction / p99 |"
           " RMS before -> after (cm) | cross-track RMS before -> after (cm) |"
           " cleanup CPU ms per s |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for name, r in rows:
         b, a = r[("linear", False)], r[("linear", True)]
         print(f"| {name} | {b['mean_slide_per_contact_m'] * cm:.3f} -> "
@@ -71,6 +73,8 @@ def main():
               f"{a['max_root_shift_m'] * cm:.2f} | "
               f"{b['max_rotation_speed_ratio']:.2f} -> "
               f"{a['max_rotation_speed_ratio']:.2f} | "
+              f"{b['max_rotation_speed_over_source_max']:.2f} -> "
+              f"{a['max_rotation_speed_over_source_max']:.2f} | "
               f"{a['max_correction_speed_ratio']:.2f} | "
               f"{b['rms_deviation_m'] * cm:.2f} -> "
               f"{a['rms_deviation_m'] * cm:.2f} | "

@@ -207,6 +207,44 @@ TEST(FootskateSynthesisTest, CleanupKeepsPlantedFeetStill) {
   EXPECT_LE(after.cleanup_delay_s, 0.2);
 }
 
+TEST(FootskateSynthesisTest, CleanupMovesTheRootSmoothlyAndAddsNoPops) {
+  const SynthesisResult& raw = Circle().raw;
+  const SynthesisResult& clean = Circle().clean;
+  ASSERT_EQ(raw.motion.num_frames(), clean.motion.num_frames());
+  // How fast the cleanup's root move changes from frame to frame (m/s): a
+  // move that appears or vanishes at once snaps the hips and knees.
+  const double fps = clean.motion.frame_rate_hz;
+  double fastest_move_m_s = 0;
+  for (int f = 1; f < clean.motion.num_frames(); ++f) {
+    const glm::vec3 d0 =
+        clean.motion.root_positions[f - 1] - raw.motion.root_positions[f - 1];
+    const glm::vec3 d1 =
+        clean.motion.root_positions[f] - raw.motion.root_positions[f];
+    fastest_move_m_s =
+        std::max<double>(fastest_move_m_s, glm::length(d1 - d0) * fps);
+  }
+  const SynthesisMetrics& before = raw.metrics;
+  const SynthesisMetrics& after = clean.metrics;
+  std::printf(
+      "[feet] circle: root move changes at up to %.3f m/s; fastest joint "
+      "%.2f -> %.2f x its fastest in the source (joint %d); joint-frames "
+      "above p99 %.2f%% -> %.2f%% (source %.2f%%)\n",
+      fastest_move_m_s, before.max_rotation_speed_over_source_max,
+      after.max_rotation_speed_over_source_max, after.fastest_joint,
+      100 * before.rotation_spike_share, 100 * after.rotation_spike_share,
+      100 * after.source_rotation_spike_share);
+  // Measured 0.42 m/s, and the fastest joint 0.96 x (0.86 m/s and 1.23 x,
+  // a knee, when each frame's move started from none: a move that vanished
+  // in a frame). Walking is about 1.3 m/s.
+  EXPECT_LT(fastest_move_m_s, 0.8);
+  // No joint turns faster than the walks themselves ever turn it.
+  EXPECT_LE(before.max_rotation_speed_over_source_max, 1.0);
+  EXPECT_LE(after.max_rotation_speed_over_source_max, 1.0);
+  EXPECT_GE(after.fastest_joint, 0);
+  EXPECT_NEAR(after.source_rotation_spike_share, 0.01, 0.002);
+  EXPECT_LT(after.rotation_spike_share, after.source_rotation_spike_share);
+}
+
 TEST(FootskateSynthesisTest, ExportedMotionHoldsTheCleanedFeet) {
   const SynthesisResult& r = Circle().clean;
   const PreparedGraph& g = Walks();
