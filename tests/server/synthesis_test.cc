@@ -116,6 +116,12 @@ TEST_F(SynthesisTest, FeetAreCleanedUnlessTheRequestSaysNo) {
   EXPECT_GT(a.cleanup_delay_s(), 0.0);
   EXPECT_LE(a.cleanup_delay_s(), 0.2);
   EXPECT_GT(b.mean_slide_per_contact_m(), a.mean_slide_per_contact_m());
+  // The pop yardstick reaches the wire: some joint moves, none faster than
+  // its source ever turns it by much on a straight line.
+  for (const v1::Metrics* m : {&a, &b}) {
+    EXPECT_GT(m->max_rotation_speed_over_source_max(), 0.2);
+    EXPECT_LT(m->max_rotation_speed_over_source_max(), 1.5);
+  }
 }
 
 // 90-degree corners every 2 m, which the test graph's veering walks once

@@ -148,7 +148,9 @@ TEST(FootskateCleanerTest, RealWalkIsLeftAlmostUnchanged) {
       "[footskate] 16_15 cleaned: feet move %.2f mm on average, at "
       "most %.1f mm; root at most %.1f mm\n",
       1000 * sum / count, 1000 * worst, 1000 * root);
-  // Measured: 10.3 mm on average, 52 mm at most, the root 29 mm. Subject 16's
+  // Measured: 13.3 mm on average, 56 mm at most, the root 31 mm (10.3, 52
+  // and 29 mm before the root's move relaxed over 0.15 s: a free foot rides
+  // with it a little longer). Subject 16's
   // planted points still roll at about 0.06 m/s (heel to toe), some 2 cm over
   // a plant, and a lock holds where the plant began: that roll is what the
   // cleanup takes out of a walk without skating.
