@@ -25,52 +25,9 @@ using motiongraph::v1::SynthesizeResponse;
 
 // How long a client may keep its side open after the summary.
 constexpr std::chrono::milliseconds kCloseGrace{2000};
-// How often the pump looks for a cancelled call or a passed deadline.
-constexpr std::chrono::milliseconds kPollInterval{10};
-
-// Records the stream's duration when the call ends (sessions that sent their
-// header only), as the other streams do.
-class DurationRecorder {
- public:
-  DurationRecorder(ServerStats& stats, const CallScope& call)
-      : stats_(stats), call_(call) {}
-  ~DurationRecorder() {
-    stats_.ObserveStreamDuration(
-        call_.method(),
-        std::chrono::duration<double>(Clock::now() - call_.start()).count());
-  }
-
- private:
-  ServerStats& stats_;
-  const CallScope& call_;
-};
-
-bool Gone(grpc::ServerContext* context) {
-  return context->IsCancelled() ||
-         std::chrono::system_clock::now() >= context->deadline();
-}
-
-// Why the stream is gone.
-grpc::Status GoneStatus(const ServiceEnv& env, grpc::ServerContext* context,
-                        const StreamQueue& queue) {
-  if (queue.stalled()) {
-    return GrpcError(
-        absl::StatusCode::kCancelled,
-        absl::StrCat("the client read nothing for ",
-                     env.limits.stream_stall_timeout_s,
-                     " s (--stream-stall-timeout-s); steering was stopped"));
-  }
-  if (env.stopping != nullptr && env.stopping->load()) {
-    return GrpcError(absl::StatusCode::kUnavailable,
-                     "the server is shutting down; steering was stopped");
-  }
-  if (AtDeadline(*context)) {
-    return GrpcError(absl::StatusCode::kDeadlineExceeded,
-                     "deadline exceeded; steering was stopped");
-  }
-  return GrpcError(absl::StatusCode::kCancelled,
-                   "the client cancelled the stream; steering was stopped");
-}
+// Steering's statuses: it ends at shutdown (SIGTERM), not only when the
+// drain time ran out; no search CPU to count.
+constexpr StreamKind kSteerStream{"steering", true, false};
 
 const char* KindName(const SteerRequest& r) {
   switch (r.kind_case()) {
@@ -205,7 +162,7 @@ grpc::Status SteerHandler::Run() {
     const bool closed = inbox->WaitReaderDone(std::chrono::milliseconds(0));
     context_->TryCancel();
     FinishReader(*inbox, std::chrono::milliseconds(0));
-    if (closed && !Gone(context_)) {
+    if (closed && !CallGone(context_)) {
       return GrpcError(absl::StatusCode::kInvalidArgument,
                        "the stream ended before its first message: a "
                        "session starts with `start` (graph and options)");
@@ -264,11 +221,8 @@ grpc::Status SteerHandler::Run() {
       limits.stream_buffer_messages,
       std::chrono::milliseconds(
           static_cast<long long>(limits.stream_stall_timeout_s * 1000)),
-      [context = context_, timeout = limits.stream_stall_timeout_s] {
-        CancelCall(context, absl::CancelledError(absl::StrCat(
-                                "the client read nothing for ", timeout,
-                                " s (--stream-stall-timeout-s); steering was "
-                                "stopped")));
+      [context = context_, message = StallMessage(env_, kSteerStream)] {
+        CancelCall(context, absl::CancelledError(message));
       });
   auto run = std::make_shared<SteerRun>();
   run->graph = graph->get();
@@ -301,61 +255,21 @@ grpc::Status SteerHandler::Run() {
   labels_.assign(run->session->labels().begin(), run->session->labels().end());
   inbox->Proceed();
 
-  auto stop = [&](grpc::Status status) {
-    queue->Close();
-    call_.set_stop_latency_s(queue->WaitForProducer());
-    FinishReader(*inbox, std::chrono::milliseconds(100));
-    return status;
-  };
-  DurationRecorder duration(*env_.stats, call_);
   SynthesizeResponse header;
   StreamHeaderToProto(call_.request_id(), **graph, header.mutable_header());
-  if (!stream_->Write(header)) {
-    return stop(GrpcError(absl::StatusCode::kCancelled,
-                          "the stream closed before the header was sent"));
-  }
-  int frames = 0;
-  bool first_chunk = true;
-  double first_chunk_wall_s = 0;
-  SynthesizeResponse message;
-  while (true) {
-    if (Gone(context_)) {
-      call_.set_frames(frames);
-      return stop(GoneStatus(env_, context_, *queue));
-    }
-    const StreamQueue::PopResult r = queue->Pop(&message, kPollInterval);
-    if (r == StreamQueue::PopResult::kTimeout) continue;
-    if (r == StreamQueue::PopResult::kFinished) break;
-    if (message.has_chunk()) {
-      frames += message.chunk().frames_size();
-    } else if (message.has_summary()) {
-      auto* summary = message.mutable_summary();
-      summary->mutable_metrics()->set_first_chunk_wall_s(first_chunk_wall_s);
-      summary->set_server_wall_s(
-          std::chrono::duration<double>(Clock::now() - call_.start()).count());
-    }
-    if (!stream_->Write(message)) {
-      call_.set_frames(frames);
-      return stop(Gone(context_) || queue->stalled()
-                      ? GoneStatus(env_, context_, *queue)
-                      : GrpcError(absl::StatusCode::kCancelled,
-                                  "the stream was closed by the client"));
-    }
-    if (message.has_chunk() && first_chunk) {
-      first_chunk = false;
-      first_chunk_wall_s =
-          std::chrono::duration<double>(Clock::now() - call_.start()).count();
-      env_.stats->ObserveFirstFrame(call_.method(), first_chunk_wall_s);
-    }
-  }
-  call_.set_frames(frames);
-  const absl::Status status = queue->status();
+  const PumpOutcome out =
+      PumpStream(env_, context_, call_, queue, kSteerStream, header,
+                 [this](const SynthesizeResponse& m) {
+                   return stream_->Write(m);
+                 });
   // After the summary the client closes its side; after an error the reader
   // has usually stopped by itself (it found the bad message).
-  FinishReader(*inbox, status.ok() || absl::IsUnavailable(status)
-                           ? kCloseGrace
-                           : std::chrono::milliseconds(100));
-  return ToGrpcStatus(status);
+  const bool closing =
+      out.finished &&
+      (out.status.ok() ||
+       out.status.error_code() == grpc::StatusCode::UNAVAILABLE);
+  FinishReader(*inbox, closing ? kCloseGrace : std::chrono::milliseconds(100));
+  return out.status;
 }
 
 }  // namespace motiongraph::server

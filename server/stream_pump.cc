@@ -18,57 +18,52 @@ double SecondsBetween(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-std::string StallMessage(const ServiceEnv& env) {
-  return absl::StrCat("the client read nothing for ",
-                      env.limits.stream_stall_timeout_s,
-                      " s (--stream-stall-timeout-s); the search was stopped");
-}
-
 // Why the stream is gone, for the status and the log.
 grpc::Status GoneStatus(const ServiceEnv& env, grpc::ServerContext* context,
-                        const StreamQueue& queue) {
+                        const StreamQueue& queue, const StreamKind& kind) {
   if (queue.stalled()) {
-    return GrpcError(absl::StatusCode::kCancelled, StallMessage(env));
+    return GrpcError(absl::StatusCode::kCancelled, StallMessage(env, kind));
   }
   if (env.drain_expired != nullptr && env.drain_expired->load()) {
     return GrpcError(absl::StatusCode::kUnavailable,
-                     "the server is shutting down and its drain time ran "
-                     "out; the search was stopped");
+                     absl::StrCat("the server is shutting down and its drain "
+                                  "time ran out; ",
+                                  kind.stopped, " was stopped"));
+  }
+  if (kind.unavailable_while_stopping && env.stopping != nullptr &&
+      env.stopping->load()) {
+    return GrpcError(absl::StatusCode::kUnavailable,
+                     absl::StrCat("the server is shutting down; ",
+                                  kind.stopped, " was stopped"));
   }
   if (AtDeadline(*context)) {
-    return GrpcError(absl::StatusCode::kDeadlineExceeded,
-                     "deadline exceeded; the search was stopped");
+    return GrpcError(
+        absl::StatusCode::kDeadlineExceeded,
+        absl::StrCat("deadline exceeded; ", kind.stopped, " was stopped"));
   }
   return GrpcError(absl::StatusCode::kCancelled,
-                   "the client cancelled the stream; the search was stopped");
+                   absl::StrCat("the client cancelled the stream; ",
+                                kind.stopped, " was stopped"));
 }
 
-bool Gone(grpc::ServerContext* context) {
-  return context->IsCancelled() ||
-         std::chrono::system_clock::now() >= context->deadline();
-}
-
-// The stall as the client sees it: the call ends with our reason, and the
-// search stops (the queue closes).
-void Stall(const ServiceEnv& env, grpc::ServerContext* context,
-           StreamQueue& queue) {
-  queue.MarkStalled();
-  CancelCall(context, absl::CancelledError(StallMessage(env)));
-}
-
-// ServerWriter::Write with a timer: a Write still blocked after the stall
-// timeout (the client's flow-control window stays full because it reads
-// nothing) is ended by cancelling the call, which makes it return false.
-bool TimedWrite(const ServiceEnv& env, grpc::ServerContext* context,
-                SynthesizeWriter* writer,
-                const std::shared_ptr<StreamQueue>& queue,
-                const SynthesizeResponse& message) {
+// A write with a timer: a write still blocked after the stall timeout (the
+// client's flow-control window stays full because it reads nothing) is ended
+// by cancelling the call with our reason, which makes it return false; the
+// queue is marked stalled, so the producer stops.
+bool TimedWrite(
+    const ServiceEnv& env, grpc::ServerContext* context,
+    const std::shared_ptr<StreamQueue>& queue, const StreamKind& kind,
+    const std::function<bool(const SynthesizeResponse&)>& write,
+    const SynthesizeResponse& message) {
   const auto timeout = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(env.limits.stream_stall_timeout_s));
-  const StallTimer::Id id = env.stall_timer->Arm(
-      Clock::now() + timeout,
-      [&env, context, queue] { Stall(env, context, *queue); });
-  const bool written = writer->Write(message);
+  const StallTimer::Id id =
+      env.stall_timer->Arm(Clock::now() + timeout, [&env, context, queue,
+                                                    &kind] {
+        queue->MarkStalled();
+        CancelCall(context, absl::CancelledError(StallMessage(env, kind)));
+      });
+  const bool written = write(message);
   env.stall_timer->Disarm(id);
   return written;
 }
@@ -96,6 +91,75 @@ bool AtDeadline(const grpc::ServerContext& context) {
          context.deadline();
 }
 
+bool CallGone(grpc::ServerContext* context) {
+  return context->IsCancelled() ||
+         std::chrono::system_clock::now() >= context->deadline();
+}
+
+std::string StallMessage(const ServiceEnv& env, const StreamKind& kind) {
+  return absl::StrCat("the client read nothing for ",
+                      env.limits.stream_stall_timeout_s,
+                      " s (--stream-stall-timeout-s); ", kind.stopped,
+                      " was stopped");
+}
+
+PumpOutcome PumpStream(
+    const ServiceEnv& env, grpc::ServerContext* context, CallScope& call,
+    const std::shared_ptr<StreamQueue>& queue, const StreamKind& kind,
+    const SynthesizeResponse& header,
+    const std::function<bool(const SynthesizeResponse&)>& write) {
+  int frames = 0;
+  auto stop = [&](grpc::Status status) {
+    call.set_frames(frames);
+    queue->Close();
+    call.set_stop_latency_s(queue->WaitForProducer());
+    return PumpOutcome{std::move(status), false};
+  };
+  StreamDurationRecorder duration(*env.stats, call);
+  if (!TimedWrite(env, context, queue, kind, write, header)) {
+    return stop(queue->stalled() || CallGone(context)
+                    ? GoneStatus(env, context, *queue, kind)
+                    : GrpcError(absl::StatusCode::kCancelled,
+                                "the stream closed before the header was "
+                                "sent"));
+  }
+  bool first_chunk = true;
+  double first_chunk_wall_s = 0;
+  SynthesizeResponse message;
+  while (true) {
+    if (CallGone(context)) return stop(GoneStatus(env, context, *queue, kind));
+    const StreamQueue::PopResult r = queue->Pop(&message, kCancelPollInterval);
+    if (r == StreamQueue::PopResult::kTimeout) continue;
+    if (r == StreamQueue::PopResult::kFinished) break;
+    if (message.has_chunk()) {
+      frames += message.chunk().frames_size();
+    } else if (message.has_summary()) {
+      // The wall-clock numbers are the handler's: they include the queueing
+      // and the writes the worker cannot see.
+      auto* summary = message.mutable_summary();
+      summary->mutable_metrics()->set_first_chunk_wall_s(first_chunk_wall_s);
+      summary->set_server_wall_s(SecondsBetween(call.start(), Clock::now()));
+      if (kind.count_search_cpu) {
+        env.stats->AddSearchCpu(call.method(),
+                                summary->metrics().search_cpu_s());
+      }
+    }
+    if (!TimedWrite(env, context, queue, kind, write, message)) {
+      return stop(CallGone(context) || queue->stalled()
+                      ? GoneStatus(env, context, *queue, kind)
+                      : GrpcError(absl::StatusCode::kCancelled,
+                                  "the stream was closed by the client"));
+    }
+    if (message.has_chunk() && first_chunk) {
+      first_chunk = false;
+      first_chunk_wall_s = SecondsBetween(call.start(), Clock::now());
+      env.stats->ObserveFirstFrame(call.method(), first_chunk_wall_s);
+    }
+  }
+  call.set_frames(frames);
+  return PumpOutcome{ToGrpcStatus(queue->status()), true};
+}
+
 grpc::Status RunStream(const ServiceEnv& env, grpc::ServerContext* context,
                        SynthesizeWriter* writer, CallScope& call,
                        SynthesizeResponse header,
@@ -118,7 +182,8 @@ grpc::Status RunStream(const ServiceEnv& env, grpc::ServerContext* context,
       std::chrono::milliseconds(
           static_cast<long long>(env.limits.stream_stall_timeout_s * 1000)),
       [&env, context] {
-        CancelCall(context, absl::CancelledError(StallMessage(env)));
+        CancelCall(context,
+                   absl::CancelledError(StallMessage(env, kSearchStream)));
       });
   const bool accepted = env.pool->TrySubmit(
       [queue, produce = std::move(produce)] {
@@ -141,56 +206,11 @@ grpc::Status RunStream(const ServiceEnv& env, grpc::ServerContext* context,
                      " searches are queued (--worker-threads, --queue-bound); "
                      "retry later"));
   }
-  auto stop = [&](grpc::Status status) {
-    queue->Close();
-    call.set_stop_latency_s(queue->WaitForProducer());
-    return status;
-  };
-  StreamDurationRecorder duration(*env.stats, call);
-  if (!TimedWrite(env, context, writer, queue, header)) {
-    return stop(queue->stalled() || Gone(context)
-                    ? GoneStatus(env, context, *queue)
-                    : GrpcError(absl::StatusCode::kCancelled,
-                                "the stream closed before the header was "
-                                "sent"));
-  }
-  int frames = 0;
-  bool first_chunk = true;
-  double first_chunk_wall_s = 0;
-  SynthesizeResponse message;
-  while (true) {
-    if (Gone(context)) {
-      call.set_frames(frames);
-      return stop(GoneStatus(env, context, *queue));
-    }
-    const StreamQueue::PopResult r = queue->Pop(&message, kCancelPollInterval);
-    if (r == StreamQueue::PopResult::kTimeout) continue;
-    if (r == StreamQueue::PopResult::kFinished) break;
-    if (message.has_chunk()) {
-      frames += message.chunk().frames_size();
-    } else if (message.has_summary()) {
-      // The wall-clock numbers are the handler's: they include the queueing
-      // and the writes the worker cannot see.
-      auto* summary = message.mutable_summary();
-      summary->mutable_metrics()->set_first_chunk_wall_s(first_chunk_wall_s);
-      summary->set_server_wall_s(SecondsBetween(call.start(), Clock::now()));
-      env.stats->AddSearchCpu(call.method(), summary->metrics().search_cpu_s());
-    }
-    if (!TimedWrite(env, context, writer, queue, message)) {
-      call.set_frames(frames);
-      return stop(Gone(context) || queue->stalled()
-                      ? GoneStatus(env, context, *queue)
-                      : GrpcError(absl::StatusCode::kCancelled,
-                                  "the stream was closed by the client"));
-    }
-    if (message.has_chunk() && first_chunk) {
-      first_chunk = false;
-      first_chunk_wall_s = SecondsBetween(call.start(), Clock::now());
-      env.stats->ObserveFirstFrame(call.method(), first_chunk_wall_s);
-    }
-  }
-  call.set_frames(frames);
-  return ToGrpcStatus(queue->status());
+  return PumpStream(env, context, call, queue, kSearchStream, header,
+                    [writer](const SynthesizeResponse& m) {
+                      return writer->Write(m);
+                    })
+      .status;
 }
 
 }  // namespace motiongraph::server

@@ -19,6 +19,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "absl/status/status.h"
 #include "motiongraph/v1/motiongraph.pb.h"
@@ -40,6 +41,48 @@ using SynthesizeWriter =
 // it sent, counted from when we received it), so a cancel within 250 ms of
 // the deadline is the deadline. Used by every stream's status.
 bool AtDeadline(const grpc::ServerContext& context);
+
+// The client cancelled the call or its deadline passed.
+bool CallGone(grpc::ServerContext* context);
+
+// What the streams' handlers differ in, for PumpStream's statuses.
+struct StreamKind {
+  // What stops when the stream goes: ends the messages ("...; the search was
+  // stopped").
+  const char* stopped;
+  // A call that goes while the server stops (it received SIGTERM) is
+  // UNAVAILABLE (steering sessions end at shutdown); for every stream it is
+  // once the drain time ran out.
+  bool unavailable_while_stopping = false;
+  // The summary's search CPU counts towards the method's metric.
+  bool count_search_cpu = false;
+};
+inline constexpr StreamKind kSearchStream{"the search", false, true};
+
+// The message of a stall: the client read nothing for the stall timeout.
+std::string StallMessage(const ServiceEnv& env, const StreamKind& kind);
+
+struct PumpOutcome {
+  grpc::Status status;
+  // The producer finished and every message was written (status is then
+  // the producer's); else the call went or a write failed, and the queue was
+  // closed and its producer waited for.
+  bool finished = false;
+};
+
+// The handler's half of a stream whose producer already runs: writes
+// `header`, then every message `queue` gives, each through `write` under the
+// stall timer (a write still blocked after --stream-stall-timeout-s cancels
+// the call with StallMessage), until the producer finishes or the call goes
+// (cancel or deadline, polled every kCancelPollInterval). Fills the frames
+// and stop latency of `call`, the summary's wall-clock numbers and the
+// stream metrics of env.stats.
+PumpOutcome PumpStream(
+    const ServiceEnv& env, grpc::ServerContext* context, CallScope& call,
+    const std::shared_ptr<StreamQueue>& queue, const StreamKind& kind,
+    const motiongraph::v1::SynthesizeResponse& header,
+    const std::function<bool(const motiongraph::v1::SynthesizeResponse&)>&
+        write);
 
 // Runs `produce(queue)` on the pool, writing `header` first; produce pushes
 // the messages and returns the status that ends the call (it does not run at

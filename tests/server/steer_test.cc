@@ -138,6 +138,47 @@ TEST_F(SteerTest, ScriptedTimelinesAnswerInMotionTime) {
 }
 
 // Cancel, a deadline and a killed client each free the one steering worker.
+// A client that starts a session and stops reading: once the transport and
+// the stream's buffer are full, the server ends the session after
+// --stream-stall-timeout-s with that reason and frees the steering worker.
+TEST_F(SteerTest, ClientThatStopsReadingIsCancelledAndFreesItsWorker) {
+  StartServer(SteerArgs({"--stream-stall-timeout-s", "1"}));
+  grpc::ChannelArguments args;
+  args.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);  // Keep the 64 KiB window.
+  auto stub = MakeStub(grpc::CreateCustomChannel(
+      server_->address(), grpc::InsecureChannelCredentials(), args));
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() +
+                       std::chrono::seconds(60));
+  auto stream = stub->Steer(&context);
+  v1::SteerRequest start;
+  *start.mutable_start() = SteerStartFor(kGraph);
+  start.mutable_start()->set_include_global_positions(true);
+  *start.mutable_start()->mutable_input() = SteerInputAt(0, 1.3, 1);
+  ASSERT_TRUE(stream->Write(start));
+  v1::SynthesizeResponse message;
+  ASSERT_TRUE(stream->Read(&message) && message.has_header());
+  const auto t0 = std::chrono::steady_clock::now();
+  // No more reads: frames come at real time (about 30 KB/s with positions),
+  // so the window and the buffer fill in seconds, then the timeout runs.
+  while (Stats(*stub_).active_streams() > 0 && SecondsSince(t0) < 30) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const double freed_s = SecondsSince(t0);
+  EXPECT_LT(freed_s, 30.0) << server_->Log();
+  EXPECT_THAT(server_->Log(),
+              ::testing::HasSubstr("read nothing for 1 s "
+                                   "(--stream-stall-timeout-s); steering was "
+                                   "stopped"));
+  stream->WritesDone();
+  while (stream->Read(&message)) {
+  }
+  EXPECT_EQ(stream->Finish().error_code(), grpc::StatusCode::CANCELLED);
+  std::printf("[steer] stalled reader: session freed %.3f s after the client "
+              "stopped reading (timeout 1 s)\n",
+              freed_s);
+}
+
 TEST_F(SteerTest, CancelDeadlineAndDisconnectFreeTheWorker) {
   StartServer(SteerArgs({"--max-steer-sessions", "1"}));
   SteerScript s;
