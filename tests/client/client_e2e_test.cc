@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "client/options.h"
 #include "tests/client/e2e_support.h"
 
@@ -18,9 +19,18 @@ using client::kExitOk;
 using client::kExitUnreachable;
 
 TEST_F(ClientEndToEndTest, CirclePathShowsSkeletonPathAndTrail) {
-  const int code = RunClient("circle", {"--server", *address_, "--preset",
-                                        "circle", "--frames", "480"});
-  ASSERT_EQ(code, kExitOk) << ClientLog();
+  // About 1 frame in 8 of this walk has no planted foot, and which frame is
+  // shown depends on when frames arrived: a shot without one is taken again
+  // a few frames later, so the ring check below always runs.
+  int planted = 0;
+  for (int attempt = 0; attempt < 4 && planted == 0; ++attempt) {
+    const int code = RunClient(
+        "circle", {"--server", *address_, "--preset", "circle", "--frames",
+                   absl::StrCat(480 + 5 * attempt)});
+    ASSERT_EQ(code, kExitOk) << ClientLog();
+    planted = static_cast<int>(Sidecar().Find("planted_now")->number());
+  }
+  ASSERT_GT(planted, 0) << "four shots without a planted foot";
   const Image image(png_);
   ASSERT_TRUE(image.ok()) << png_;
   const JsonValue sidecar = Sidecar();
@@ -50,19 +60,12 @@ TEST_F(ClientEndToEndTest, CirclePathShowsSkeletonPathAndTrail) {
             0.3);
   // Foot contacts: most received frames have a planted joint, and the shown
   // frame draws an amber ring under each of its planted joints, where the
-  // sidecar says (the frame shown depends on when frames arrived, so the
-  // count is the stream's own for that frame).
+  // sidecar says (the count is the stream's own for that frame).
   EXPECT_GT(sidecar.Find("contact_frames")->number(),
             0.5 * sidecar.Find("frames_received")->number());
-  const int planted = static_cast<int>(sidecar.Find("planted_now")->number());
   const Hits contacts =
       CheckPoints(image, sidecar, "contacts", 12, IsContactAmber);
-  if (planted == 0) {
-    // Rare (about 1 frame in 8 of this walk has no planted point); the
-    // stream check above still ran.
-    std::printf(
-        "[e2e] no planted joint at the shown frame: rings not checked\n");
-  }
+  EXPECT_GT(contacts.visible, 0);
   EXPECT_EQ(sidecar.Find("contacts")->array().size(),
             static_cast<std::size_t>(planted));
   EXPECT_LE(planted, 4);
