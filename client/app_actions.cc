@@ -134,15 +134,18 @@ void ApplyAction(AppState& state, NetworkPort& net, Action action) {
       break;
     case Action::kCancel:
       // Escape closes what is open first, then ends a drive (as Stop
-      // driving does, so the motion so far is kept) or cancels the search.
+      // driving does, so the motion so far is kept) or cancels the search;
+      // a second Escape cancels a drive whose end never came.
       if (state.view.show_help) {
         state.view.show_help = false;
       } else if (state.view.drawing) {
         state.path.editor.CancelStroke();
         state.view.drawing = false;
-      } else if (Driving(state)) {
+      } else if (Driving(state) && !state.drive.ending) {
         StopDrive(state, net);
       } else {
+        // A search, or a drive already asked to end that has not (a second
+        // Escape cancels it).
         CancelStream(state, net);
       }
       break;
@@ -265,11 +268,13 @@ void AdvancePlayback(AppState& state, double dt_s) {
   glm::vec3& target = state.view.camera.target;
   // The target moves with the character (so a run is not trailed by
   // speed / rate, 0.6 m at 3.5 m/s), unless playback jumped: a loop, a seek
-  // or a new stream moves the root further than anyone walks in a frame.
-  constexpr float kLargestFollowedStepM = 0.5f;
+  // or a new stream moves the root further than anyone runs (10 m/s of
+  // playback) in this frame, and more than 0.5 m.
+  const double largest_step_m =
+      0.5 + 10.0 * std::max(dt_s, 0.0) * std::fabs(clock.speed());
   if (last_root.has_value()) {
     const glm::vec3 step = root - *last_root;
-    if (std::hypot(step.x, step.z) < kLargestFollowedStepM) {
+    if (std::hypot(step.x, step.z) < largest_step_m) {
       target.x += step.x;
       target.z += step.z;
     }

@@ -68,9 +68,12 @@ void ServerMetrics(const v1::StreamSummary& summary, bool random_walk) {
                           : "linear",
                       m.source_jump_p99_rad_s()),
       "Largest joint-velocity jump in and next to transitions");
+  // Zero: the server did not measure it (a drive's summary, an older server).
   Row("Fastest joint",
-      absl::StrFormat("%.2fx its fastest in the source",
-                      m.max_rotation_speed_over_source_max()),
+      m.max_rotation_speed_over_source_max() > 0
+          ? absl::StrFormat("%.2fx its fastest in the source",
+                            m.max_rotation_speed_over_source_max())
+          : std::string("-"),
       "Largest joint rotation speed over the fastest that joint turns in the "
       "graph's source clips: above 1 a joint pops");
   Row("Transitions", absl::StrFormat("%d (%d frames)", m.transitions_used(),

@@ -16,7 +16,7 @@ constexpr Shortcut kTable[] = {
      "Drive: steer with W A S D / arrows (Shift runs, Space stops) or a "
      "gamepad"},
     {Action::kCancel, GLFW_KEY_ESCAPE, 0, "Esc",
-     "Cancel the search / close overlays"},
+     "Cancel the search / end the drive / close overlays"},
     {Action::kPlayPause, GLFW_KEY_SPACE, 0, "Space", "Play / pause"},
     {Action::kStepBack, GLFW_KEY_LEFT, 0, "Left", "Previous frame"},
     {Action::kStepForward, GLFW_KEY_RIGHT, 0, "Right", "Next frame"},

@@ -27,7 +27,8 @@ using motiongraph::v1::SynthesizeResponse;
 constexpr std::chrono::milliseconds kCloseGrace{2000};
 // Steering's statuses: it ends at shutdown (SIGTERM), not only when the
 // drain time ran out; no search CPU to count.
-constexpr StreamKind kSteerStream{"steering", true, false};
+constexpr StreamKind kSteerStream{.stopped = "steering",
+                                  .unavailable_while_stopping = true};
 
 const char* KindName(const SteerRequest& r) {
   switch (r.kind_case()) {

@@ -1,7 +1,8 @@
-// The handler side of a streaming call, shared by the Synthesize and
-// RandomWalk handlers: reserve a stream slot, hand the job to the worker
-// pool, then move ready messages from the StreamQueue to the wire until the
-// job finishes, the client goes away or the deadline passes.
+// The handler side of a streaming call: RunStream (the Synthesize and
+// RandomWalk handlers) reserves a stream slot and hands the job to the worker
+// pool; PumpStream (theirs, and Steer's) moves ready messages from the
+// StreamQueue to the wire until the job finishes, the client goes away or the
+// deadline passes.
 //
 // While waiting the handler wakes every kCancelPollInterval to poll
 // ServerContext::IsCancelled() and the deadline; on either it closes the
@@ -49,7 +50,7 @@ bool CallGone(grpc::ServerContext* context);
 struct StreamKind {
   // What stops when the stream goes: ends the messages ("...; the search was
   // stopped").
-  const char* stopped;
+  const char* stopped = "";
   // A call that goes while the server stops (it received SIGTERM) is
   // UNAVAILABLE (steering sessions end at shutdown); for every stream it is
   // once the drain time ran out.
@@ -57,7 +58,8 @@ struct StreamKind {
   // The summary's search CPU counts towards the method's metric.
   bool count_search_cpu = false;
 };
-inline constexpr StreamKind kSearchStream{"the search", false, true};
+inline constexpr StreamKind kSearchStream{.stopped = "the search",
+                                          .count_search_cpu = true};
 
 // The message of a stall: the client read nothing for the stall timeout.
 std::string StallMessage(const ServiceEnv& env, const StreamKind& kind);

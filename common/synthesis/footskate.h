@@ -76,8 +76,9 @@ struct FootskateStats {
   // Largest distance from a point inside one of its plants (not fading) to
   // its lock, metres.
   double max_lock_error_m = 0;
-  // Frames whose root was moved to bring a target within reach, and the
-  // largest move (metres).
+  // Frames whose root was moved by 1 mm or more (to bring a target within
+  // reach, or relaxing back from such a move), and the largest move
+  // (metres).
   int root_adjusted_frames = 0;
   double max_root_shift_m = 0;
   // Per joint: the largest rotation speed of the correction (cleaned local

@@ -25,7 +25,7 @@ inline constexpr NumericParameter kLead{
 // Halflife of the critically damped spring that predicts the desired
 // trajectory from the current motion towards the input velocity and facing.
 // Holden's Motion-Matching demo uses 0.27 s. Measured with steer_bench on
-// three graphs (walk-run mirrored and not, all of subject 16, eight BVH
+// four graphs (walk-run mirrored and not, all of subject 16, eight BVH
 // takes), 0.15 s turns the root 10° towards a new direction one to four frames
 // sooner at the 95th percentile than 0.27 s and up to two sooner than 0.2 s,
 // with the same largest jump; 0.1 s is no faster on most and makes the raw

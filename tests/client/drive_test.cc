@@ -161,9 +161,13 @@ TEST(AppDriveTest, ADriveIsASteerStreamThatSendsKeysAndEnds) {
   EXPECT_EQ(net.Count(Call::kCancel), 0);
   ASSERT_EQ(net.steer_sent.size(), 2u);
   EXPECT_TRUE(net.steer_sent[1].has_end());
-  // Ending twice sends nothing more; the stream's end stops the drive.
+  // Ending twice sends nothing more; a second Escape cancels a drive whose
+  // end has not come; the stream's end stops the drive.
   StopDrive(state, net);
   EXPECT_EQ(net.steer_sent.size(), 2u);
+  ApplyAction(state, net, Action::kCancel);
+  EXPECT_EQ(net.Count(Call::kCancel), 1);
+  EXPECT_EQ(net.LastId(Call::kCancel), state.drive.stream_id);
   net.events.push_back(StreamEnd{state.drive.stream_id, absl::OkStatus()});
   DrainNetwork(state, net);
   TickDrive(state, net);

@@ -137,10 +137,11 @@ TEST_F(SteerTest, ScriptedTimelinesAnswerInMotionTime) {
   }
 }
 
-// Cancel, a deadline and a killed client each free the one steering worker.
 // A client that starts a session and stops reading: once the transport and
 // the stream's buffer are full, the server ends the session after
 // --stream-stall-timeout-s with that reason and frees the steering worker.
+// End to end only: a write blocked past the timeout and the session's own
+// push into a full buffer give the same status, and either may come first.
 TEST_F(SteerTest, ClientThatStopsReadingIsCancelledAndFreesItsWorker) {
   StartServer(SteerArgs({"--stream-stall-timeout-s", "1"}));
   grpc::ChannelArguments args;
@@ -179,6 +180,7 @@ TEST_F(SteerTest, ClientThatStopsReadingIsCancelledAndFreesItsWorker) {
               freed_s);
 }
 
+// Cancel, a deadline and a killed client each free the one steering worker.
 TEST_F(SteerTest, CancelDeadlineAndDisconnectFreeTheWorker) {
   StartServer(SteerArgs({"--max-steer-sessions", "1"}));
   SteerScript s;
