@@ -28,7 +28,8 @@ constexpr std::chrono::milliseconds kCloseGrace{2000};
 // Steering's statuses: it ends at shutdown (SIGTERM), not only when the
 // drain time ran out; no search CPU to count.
 constexpr StreamKind kSteerStream{.stopped = "steering",
-                                  .unavailable_while_stopping = true};
+                                  .unavailable_while_stopping = true,
+                                  .poll = std::chrono::milliseconds(10)};
 
 const char* KindName(const SteerRequest& r) {
   switch (r.kind_case()) {

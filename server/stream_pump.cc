@@ -128,7 +128,7 @@ PumpOutcome PumpStream(
   SynthesizeResponse message;
   while (true) {
     if (CallGone(context)) return stop(GoneStatus(env, context, *queue, kind));
-    const StreamQueue::PopResult r = queue->Pop(&message, kCancelPollInterval);
+    const StreamQueue::PopResult r = queue->Pop(&message, kind.poll);
     if (r == StreamQueue::PopResult::kTimeout) continue;
     if (r == StreamQueue::PopResult::kFinished) break;
     if (message.has_chunk()) {

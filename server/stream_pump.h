@@ -57,6 +57,10 @@ struct StreamKind {
   bool unavailable_while_stopping = false;
   // The summary's search CPU counts towards the method's metric.
   bool count_search_cpu = false;
+  // How often the pump looks for a cancelled call or a passed deadline while
+  // no message is ready (a steering session's frames come at real time, so
+  // 32 of them polling at 5 ms cost half as much again as at 10 ms).
+  std::chrono::milliseconds poll = kCancelPollInterval;
 };
 inline constexpr StreamKind kSearchStream{.stopped = "the search",
                                           .count_search_cpu = true};
