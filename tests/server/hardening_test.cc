@@ -321,7 +321,10 @@ TEST_F(HardeningTest, Defect9RssIsBoundedAfterRoundsOfLargeBadRequests) {
   const double mib = 1.0 / (1 << 20);
   std::vector<double> rss = {Stats(*stub_).resident_memory_bytes() * mib};
   constexpr int kRounds = 6, kConcurrent = 32;
-  constexpr double kBoundMiB = 64.0;
+  // Where the last round settles, and where any round may stand for a while
+  // (a busy machine's allocator returns memory late: once 71 MiB for 10 s
+  // after one round, 2 MiB after the next).
+  constexpr double kBoundMiB = 64.0, kRoundBoundMiB = 128.0;
   for (int round = 0; round < kRounds; ++round) {
     std::vector<std::thread> threads;
     std::atomic<int> invalid{0};
@@ -334,13 +337,15 @@ TEST_F(HardeningTest, Defect9RssIsBoundedAfterRoundsOfLargeBadRequests) {
     for (std::thread& t : threads) t.join();
     EXPECT_EQ(invalid.load(), kConcurrent);
     // Where the RSS settles: the least of the samples taken until it is back
-    // within the bound, for at most 10 s (the server trims once a second
-    // after requests; gRPC frees its buffers when it can, which on a loaded
-    // CI machine took more than 3 s once). Memory that is never returned
-    // still fails: the old server stayed 140-210 MiB up for good.
+    // within the bound, for at most 10 s after the last round and 3 s after
+    // the others (the server trims once a second after requests; gRPC frees
+    // its buffers when it can, which on a loaded CI machine took more than
+    // 3 s). Memory that is never returned still fails: the old server stayed
+    // 140-210 MiB up for good.
     double settled = 1e30;
+    const double wait_s = round + 1 == kRounds ? 10.0 : 3.0;
     const auto t0 = std::chrono::steady_clock::now();
-    while (SecondsSince(t0) < 10 && settled - rss[0] >= kBoundMiB) {
+    while (SecondsSince(t0) < wait_s && settled - rss[0] >= kBoundMiB) {
       settled = std::min(settled, Stats(*stub_).resident_memory_bytes() * mib);
       std::this_thread::sleep_for(std::chrono::milliseconds(250));
     }
@@ -351,10 +356,12 @@ TEST_F(HardeningTest, Defect9RssIsBoundedAfterRoundsOfLargeBadRequests) {
             << " MiB bad requests:";
   for (double r : rss) std::cout << " " << r;
   std::cout << "\n";
-  // The RSS comes back: after every round it settles within 64 MiB of idle
-  // (it used to stay 140-210 MiB above it; now 5-50 MiB, depending on how
-  // the rounds' allocations fell).
-  for (double r : rss) EXPECT_LT(r - rss[0], kBoundMiB);
+  // The RSS comes back: no round leaves it 128 MiB above idle, and after the
+  // last it settles within 64 MiB (it used to stay 140-210 MiB above it for
+  // good; now 2-50 MiB after most rounds, depending on how the rounds'
+  // allocations fell).
+  for (double r : rss) EXPECT_LT(r - rss[0], kRoundBoundMiB);
+  EXPECT_LT(rss.back() - rss[0], kBoundMiB);
 }
 
 }  // namespace
