@@ -258,6 +258,18 @@ FootskateCleaner::LegGoal FootskateCleaner::GoalOf(int l, int f) const {
   return g;
 }
 
+void FootskateCleaner::SoftenReach(int l, LegGoal& g) const {
+  const float soft = static_cast<float>(options_.soft_reach_share) *
+                     max_reach_m_[l] * (1.0f - g.weight);
+  if (soft <= 1e-6f) return;
+  const glm::vec3 d = g.ankle - pos_[legs_[l].hip];
+  const float len = glm::length(d);
+  const float start = g.reach - soft;
+  if (len <= start) return;
+  const float softened = start + soft * (1.0f - std::exp(-(len - start) / soft));
+  g.ankle = pos_[legs_[l].hip] + d * (softened / len);
+}
+
 glm::vec3 FootskateCleaner::ShiftedAnkle(const LegGoal& g,
                                          const glm::vec3& shift) {
   return g.ankle + (1.0f - g.weight) * shift;
@@ -331,8 +343,9 @@ void FootskateCleaner::CleanFrame(const Clip& raw, int f, Clip& out) {
                                    pos_[leg.knee] - pos_[leg.hip]);
     if (glm::length(n) > 1e-5f)
       bend_local_[l] = glm::inverse(global_[leg.knee]) * glm::normalize(n);
-    const LegGoal& g = goals[l];
+    LegGoal& g = goals[l];
     if (!g.constrained) continue;
+    SoftenReach(l, g);
     const TwoBoneIkSolution s =
         SolveTwoBoneIk(pos_[leg.hip], pos_[leg.knee], pos_[leg.ankle], g.ankle,
                        g.reach, global_[leg.knee] * bend_local_[l]);

@@ -60,6 +60,13 @@ struct FootskateOptions {
   // within reach): a move that vanished from one frame to the next would
   // snap the hips and knees.
   double root_shift_halflife_s = 0.15;
+  // A fading lock's target is softened near full extension (soft IK): past
+  // reach − w, with w = this share of the leg's reach × (1 − lock weight),
+  // the hip-to-ankle distance approaches reach exponentially instead of
+  // linearly, so the knee does not snap straight at toe-off. A full lock is
+  // never softened (its foot stays exact); the softening moves a fading
+  // foot at most w / e (1.5 cm on subject 16 as the weight goes to 0).
+  double soft_reach_share = 0.05;
 };
 
 // Frames a frame waits before it is final: round(fade_in_s · fps) +
@@ -130,6 +137,9 @@ class FootskateCleaner {
   };
   static constexpr int kMaxLegs = 32;
   LegGoal GoalOf(int leg, int f) const;
+  // Moves a fading lock's ankle target inside the soft zone of its reach
+  // (FootskateOptions::soft_reach_share).
+  void SoftenReach(int leg, LegGoal& goal) const;
   // The root's move this frame: from `start` (the previous frame's move,
   // relaxed), the least change that brings each lock within reach.
   glm::vec3 RootShift(const LegGoal* goals, int num_legs,
