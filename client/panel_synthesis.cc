@@ -19,7 +19,7 @@ constexpr Action kPresetActions[kNumPathPresets] = {
 void StreamStatusLine(const AppState& state) {
   const StreamAssembler& stream = state.synthesis.stream;
   const bool drive = state.drive.stream_id != 0 &&
-                    state.drive.stream_id == state.synthesis.stream_id;
+                     state.drive.stream_id == state.synthesis.stream_id;
   const char* what = drive                         ? "Drive"
                      : state.synthesis.random_walk ? "Random walk"
                                                    : "Path synthesis";

@@ -259,17 +259,14 @@ grpc::Status SteerHandler::Run() {
 
   SynthesizeResponse header;
   StreamHeaderToProto(call_.request_id(), **graph, header.mutable_header());
-  const PumpOutcome out =
-      PumpStream(env_, context_, call_, queue, kSteerStream, header,
-                 [this](const SynthesizeResponse& m) {
-                   return stream_->Write(m);
-                 });
+  const PumpOutcome out = PumpStream(
+      env_, context_, call_, queue, kSteerStream, header,
+      [this](const SynthesizeResponse& m) { return stream_->Write(m); });
   // After the summary the client closes its side; after an error the reader
   // has usually stopped by itself (it found the bad message).
   const bool closing =
-      out.finished &&
-      (out.status.ok() ||
-       out.status.error_code() == grpc::StatusCode::UNAVAILABLE);
+      out.finished && (out.status.ok() || out.status.error_code() ==
+                                              grpc::StatusCode::UNAVAILABLE);
   FinishReader(*inbox, closing ? kCloseGrace : std::chrono::milliseconds(100));
   return out.status;
 }

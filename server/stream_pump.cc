@@ -33,8 +33,8 @@ grpc::Status GoneStatus(const ServiceEnv& env, grpc::ServerContext* context,
   if (kind.unavailable_while_stopping && env.stopping != nullptr &&
       env.stopping->load()) {
     return GrpcError(absl::StatusCode::kUnavailable,
-                     absl::StrCat("the server is shutting down; ",
-                                  kind.stopped, " was stopped"));
+                     absl::StrCat("the server is shutting down; ", kind.stopped,
+                                  " was stopped"));
   }
   if (AtDeadline(*context)) {
     return GrpcError(
@@ -50,16 +50,15 @@ grpc::Status GoneStatus(const ServiceEnv& env, grpc::ServerContext* context,
 // client's flow-control window stays full because it reads nothing) is ended
 // by cancelling the call with our reason, which makes it return false; the
 // queue is marked stalled, so the producer stops.
-bool TimedWrite(
-    const ServiceEnv& env, grpc::ServerContext* context,
-    const std::shared_ptr<StreamQueue>& queue, const StreamKind& kind,
-    const std::function<bool(const SynthesizeResponse&)>& write,
-    const SynthesizeResponse& message) {
+bool TimedWrite(const ServiceEnv& env, grpc::ServerContext* context,
+                const std::shared_ptr<StreamQueue>& queue,
+                const StreamKind& kind,
+                const std::function<bool(const SynthesizeResponse&)>& write,
+                const SynthesizeResponse& message) {
   const auto timeout = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(env.limits.stream_stall_timeout_s));
-  const StallTimer::Id id =
-      env.stall_timer->Arm(Clock::now() + timeout, [&env, context, queue,
-                                                    &kind] {
+  const StallTimer::Id id = env.stall_timer->Arm(
+      Clock::now() + timeout, [&env, context, queue, &kind] {
         queue->MarkStalled();
         CancelCall(context, absl::CancelledError(StallMessage(env, kind)));
       });
@@ -97,10 +96,9 @@ bool CallGone(grpc::ServerContext* context) {
 }
 
 std::string StallMessage(const ServiceEnv& env, const StreamKind& kind) {
-  return absl::StrCat("the client read nothing for ",
-                      env.limits.stream_stall_timeout_s,
-                      " s (--stream-stall-timeout-s); ", kind.stopped,
-                      " was stopped");
+  return absl::StrCat(
+      "the client read nothing for ", env.limits.stream_stall_timeout_s,
+      " s (--stream-stall-timeout-s); ", kind.stopped, " was stopped");
 }
 
 PumpOutcome PumpStream(
@@ -206,10 +204,9 @@ grpc::Status RunStream(const ServiceEnv& env, grpc::ServerContext* context,
                      " searches are queued (--worker-threads, --queue-bound); "
                      "retry later"));
   }
-  return PumpStream(env, context, call, queue, kSearchStream, header,
-                    [writer](const SynthesizeResponse& m) {
-                      return writer->Write(m);
-                    })
+  return PumpStream(
+             env, context, call, queue, kSearchStream, header,
+             [writer](const SynthesizeResponse& m) { return writer->Write(m); })
       .status;
 }
 

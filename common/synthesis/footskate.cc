@@ -266,7 +266,8 @@ void FootskateCleaner::SoftenReach(int l, LegGoal& g) const {
   const float len = glm::length(d);
   const float start = g.reach - soft;
   if (len <= start) return;
-  const float softened = start + soft * (1.0f - std::exp(-(len - start) / soft));
+  const float softened =
+      start + soft * (1.0f - std::exp(-(len - start) / soft));
   g.ankle = pos_[legs_[l].hip] + d * (softened / len);
 }
 

@@ -101,8 +101,7 @@ void PrintMetrics(const SynthesisMetrics& m, const Skeleton& skeleton,
       "its fastest in the source (%s); %s transitions: velocity jump "
       "max %.2f, p99 %.2f rad/s (source p99 %.2f)\n",
       m.max_rotation_speed_ratio, 100 * m.rotation_spike_share,
-      100 * m.source_rotation_spike_share,
-      m.max_rotation_speed_over_source_max,
+      100 * m.source_rotation_spike_share, m.max_rotation_speed_over_source_max,
       m.fastest_joint >= 0 ? skeleton.names()[m.fastest_joint].c_str() : "-",
       m.transition_blend.c_str(), m.max_transition_jump_rad_s,
       m.transition_jump_p99_rad_s, m.source_jump_p99_rad_s);

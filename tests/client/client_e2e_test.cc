@@ -24,9 +24,9 @@ TEST_F(ClientEndToEndTest, CirclePathShowsSkeletonPathAndTrail) {
   // a few frames later, so the ring check below always runs.
   int planted = 0;
   for (int attempt = 0; attempt < 4 && planted == 0; ++attempt) {
-    const int code = RunClient(
-        "circle", {"--server", *address_, "--preset", "circle", "--frames",
-                   absl::StrCat(480 + 5 * attempt)});
+    const int code =
+        RunClient("circle", {"--server", *address_, "--preset", "circle",
+                             "--frames", absl::StrCat(480 + 5 * attempt)});
     ASSERT_EQ(code, kExitOk) << ClientLog();
     planted = static_cast<int>(Sidecar().Find("planted_now")->number());
   }

@@ -175,9 +175,10 @@ TEST_F(SteerTest, ClientThatStopsReadingIsCancelledAndFreesItsWorker) {
   while (stream->Read(&message)) {
   }
   EXPECT_EQ(stream->Finish().error_code(), grpc::StatusCode::CANCELLED);
-  std::printf("[steer] stalled reader: session freed %.3f s after the client "
-              "stopped reading (timeout 1 s)\n",
-              freed_s);
+  std::printf(
+      "[steer] stalled reader: session freed %.3f s after the client "
+      "stopped reading (timeout 1 s)\n",
+      freed_s);
 }
 
 // Cancel, a deadline and a killed client each free the one steering worker.
