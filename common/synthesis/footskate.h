@@ -65,7 +65,8 @@ struct FootskateOptions {
   // the hip-to-ankle distance approaches reach exponentially instead of
   // linearly, so the knee does not snap straight at toe-off. A full lock is
   // never softened (its foot stays exact); the softening moves a fading
-  // foot at most w / e (1.5 cm on subject 16 as the weight goes to 0).
+  // foot's target within reach at most w / e (1.5 cm on subject 16 as the
+  // weight goes to 0).
   double soft_reach_share = 0.05;
 };
 

@@ -78,11 +78,7 @@ TEST_F(CancelTest, DeadlineExceededStopsTheSearch) {
 // lives.
 TEST_F(CancelTest, ReaderThatStopsReadingIsCancelledAndFreesItsWorker) {
   StartServer({"--stream-stall-timeout-s", "1"});
-  grpc::ChannelArguments args;
-  args.SetMaxReceiveMessageSize(64 << 20);
-  args.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);  // Keep the 64 KiB window.
-  auto stub = MakeStub(grpc::CreateCustomChannel(
-      server_->address(), grpc::InsecureChannelCredentials(), args));
+  auto stub = MakeSmallWindowStub(server_->address());
   v1::RandomWalkRequest walk;
   walk.set_graph(kTestGraph);
   walk.set_seconds(100);  // About 2.6 MB of frames with positions.
@@ -93,14 +89,11 @@ TEST_F(CancelTest, ReaderThatStopsReadingIsCancelledAndFreesItsWorker) {
   auto reader = stub->RandomWalk(&context, walk);
   v1::SynthesizeResponse message;
   ASSERT_TRUE(reader->Read(&message) && message.has_header());
-  const auto t0 = std::chrono::steady_clock::now();
   // No more reads: the stream must end on the server within the stall
   // timeout plus the time to fill the buffers.
-  while (Stats(*stub_).active_streams() > 0 && SecondsSince(t0) < 10) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  const double freed_s = SecondsSince(t0);
-  EXPECT_LT(freed_s, 10.0) << server_->Log();
+  const double freed_s =
+      WaitForNoActiveStreams(*stub_, std::chrono::seconds(10));
+  EXPECT_GE(freed_s, 0) << server_->Log();
   EXPECT_THAT(server_->Log(),
               ::testing::HasSubstr("read nothing for 1 s "
                                    "(--stream-stall-timeout-s)"));

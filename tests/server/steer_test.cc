@@ -144,10 +144,7 @@ TEST_F(SteerTest, ScriptedTimelinesAnswerInMotionTime) {
 // push into a full buffer give the same status, and either may come first.
 TEST_F(SteerTest, ClientThatStopsReadingIsCancelledAndFreesItsWorker) {
   StartServer(SteerArgs({"--stream-stall-timeout-s", "1"}));
-  grpc::ChannelArguments args;
-  args.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);  // Keep the 64 KiB window.
-  auto stub = MakeStub(grpc::CreateCustomChannel(
-      server_->address(), grpc::InsecureChannelCredentials(), args));
+  auto stub = MakeSmallWindowStub(server_->address());
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() +
                        std::chrono::seconds(60));
@@ -159,14 +156,11 @@ TEST_F(SteerTest, ClientThatStopsReadingIsCancelledAndFreesItsWorker) {
   ASSERT_TRUE(stream->Write(start));
   v1::SynthesizeResponse message;
   ASSERT_TRUE(stream->Read(&message) && message.has_header());
-  const auto t0 = std::chrono::steady_clock::now();
   // No more reads: frames come at real time (about 30 KB/s with positions),
   // so the window and the buffer fill in seconds, then the timeout runs.
-  while (Stats(*stub_).active_streams() > 0 && SecondsSince(t0) < 30) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  const double freed_s = SecondsSince(t0);
-  EXPECT_LT(freed_s, 30.0) << server_->Log();
+  const double freed_s =
+      WaitForNoActiveStreams(*stub_, std::chrono::seconds(30));
+  EXPECT_GE(freed_s, 0) << server_->Log();
   EXPECT_THAT(server_->Log(),
               ::testing::HasSubstr("read nothing for 1 s "
                                    "(--stream-stall-timeout-s); steering was "

@@ -227,6 +227,14 @@ RawCallResult ReflectionListServices(
                  std::string("\x3a\x00", 2), std::chrono::seconds(10), token);
 }
 
+std::unique_ptr<Stub> MakeSmallWindowStub(const std::string& address) {
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(64 << 20);
+  args.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
+  return MakeStub(grpc::CreateCustomChannel(
+      address, grpc::InsecureChannelCredentials(), args));
+}
+
 double WaitForNoActiveStreams(Stub& stub, std::chrono::milliseconds timeout) {
   const auto t0 = std::chrono::steady_clock::now();
   while (std::chrono::steady_clock::now() - t0 < timeout) {

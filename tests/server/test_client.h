@@ -85,6 +85,11 @@ std::int64_t CountOf(const v1::GetServerStatsResponse& stats,
 // after `timeout`.
 double WaitForNoActiveStreams(Stub& stub, std::chrono::milliseconds timeout);
 
+// A stub whose channel keeps HTTP/2's 64 KiB window (no BDP probing) and
+// takes messages up to 64 MiB: a client that stops reading fills its window
+// soon (the stall tests).
+std::unique_ptr<Stub> MakeSmallWindowStub(const std::string& address);
+
 double SecondsSince(std::chrono::steady_clock::time_point t0);
 
 // A call made with raw bytes (gRPC's generic stub): any method, any payload,
