@@ -125,12 +125,9 @@ void DriveJson(JsonWriter& json, const AppState& state) {
 }  // namespace
 
 int PlantedAt(const StreamAssembler& stream, const FrameBlend& blend) {
-  const int f = ContactFrame(blend);
-  if (f < 0 || static_cast<std::size_t>(f) >= stream.contacts().size())
-    return 0;
   const int joints = stream.header().contact_joints_size();
   const std::uint32_t used = joints >= 32 ? ~0u : ((1u << joints) - 1u);
-  return std::popcount(stream.contacts()[f] & used);
+  return std::popcount(ContactMaskAt(stream, blend) & used);
 }
 
 std::string SidecarJson(const AppState& state, const SceneFrame& frame,

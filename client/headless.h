@@ -64,7 +64,7 @@ struct ScreenRect {
   float x = 0, y = 0, width = 0, height = 0;
 };
 
-// Contact joints planted at the frame `blend` shows (ContactFrame).
+// Contact joints planted at the frame `blend` shows (ContactMaskAt).
 int PlantedAt(const StreamAssembler& stream, const FrameBlend& blend);
 
 // The sidecar: framebuffer size, viewport, app state summary, exit code, UI

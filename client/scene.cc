@@ -95,9 +95,7 @@ void AppendDisc(glm::vec2 centre, float y, float inner_radius,
 void AppendContactDiscs(const StreamAssembler& stream, const FrameBlend& blend,
                         std::span<const glm::vec3> positions,
                         SceneFrame& frame) {
-  const int f = ContactFrame(blend);
-  if (f < 0 || static_cast<std::size_t>(f) >= stream.contacts().size()) return;
-  const std::uint32_t mask = stream.contacts()[f];
+  const std::uint32_t mask = ContactMaskAt(stream, blend);
   const auto& joints = stream.header().contact_joints();
   for (int i = 0; i < joints.size(); ++i) {
     if (((mask >> i) & 1u) == 0) continue;

@@ -6,6 +6,7 @@
 #ifndef MOTIONGRAPH_CLIENT_SCENE_H_
 #define MOTIONGRAPH_CLIENT_SCENE_H_
 
+#include <cstdint>
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -71,10 +72,16 @@ void AppendDisc(glm::vec2 centre, float y, float inner_radius,
 // moment.
 SceneFrame BuildSceneFrame(const AppState& state);
 
-// The frame whose foot contacts the scene shows at `blend`: the nearer of
-// the two it blends.
-inline int ContactFrame(const FrameBlend& blend) {
-  return blend.alpha < 0.5f ? blend.frame0 : blend.frame1;
+// The foot contacts the scene shows at `blend` (bit i: the header's
+// contact_joints[i] is planted): those of the nearer of the two frames it
+// blends, none when that frame has no contacts received.
+inline std::uint32_t ContactMaskAt(const StreamAssembler& stream,
+                                   const FrameBlend& blend) {
+  const int f = blend.alpha < 0.5f ? blend.frame0 : blend.frame1;
+  if (f < 0 || static_cast<std::size_t>(f) >= stream.contacts().size()) {
+    return 0;
+  }
+  return stream.contacts()[f];
 }
 
 }  // namespace motiongraph::client
