@@ -14,7 +14,8 @@ add_executable(client_test
   stream_assembler_test.cc
 )
 target_link_libraries(client_test PRIVATE
-  motiongraph_client motiongraph_test_util motiongraph_warnings GTest::gtest_main)
+  motiongraph_client motiongraph_test_util motiongraph_warnings motiongraph_test_flags
+  GTest::gtest_main)
 gtest_discover_tests(client_test DISCOVERY_TIMEOUT 60)
 
 add_executable(client_e2e_test
@@ -23,7 +24,8 @@ add_executable(client_e2e_test
   security_e2e_test.cc
 )
 target_link_libraries(client_e2e_test PRIVATE
-  motiongraph_client motiongraph_test_util motiongraph_warnings GTest::gtest_main)
+  motiongraph_client motiongraph_test_util motiongraph_warnings motiongraph_test_flags
+  GTest::gtest_main)
 add_dependencies(client_e2e_test motiongraph-client motiongraph-server)
 target_compile_definitions(client_e2e_test PRIVATE
   MG_CLIENT_BINARY="$<TARGET_FILE:motiongraph-client>"

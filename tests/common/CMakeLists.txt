@@ -2,6 +2,7 @@
 function(motiongraph_common_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE motiongraph_test_util motiongraph_warnings
+    motiongraph_test_flags
     GTest::gtest_main)
   gtest_discover_tests(${name}
     PROPERTIES ENVIRONMENT "MOTIONGRAPH_DATA=${MOTIONGRAPH_DATA}"

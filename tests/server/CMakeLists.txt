@@ -12,7 +12,8 @@ add_executable(server_test
   request_validation_test.cc
 )
 target_link_libraries(server_test PRIVATE
-  motiongraph_server motiongraph_test_util motiongraph_warnings GTest::gtest_main)
+  motiongraph_server motiongraph_test_util motiongraph_warnings motiongraph_test_flags
+  GTest::gtest_main)
 gtest_discover_tests(server_test
   PROPERTIES ENVIRONMENT "MOTIONGRAPH_DATA=${MOTIONGRAPH_DATA}"
   DISCOVERY_TIMEOUT 60)
@@ -23,7 +24,7 @@ add_library(motiongraph_server_test_support STATIC server_process.cc test_client
   steer_client.cc)
 target_link_libraries(motiongraph_server_test_support PUBLIC
   motiongraph_proto motiongraph_health_proto motiongraph_test_util
-  PRIVATE motiongraph_warnings)
+  PRIVATE motiongraph_warnings motiongraph_test_flags)
 add_dependencies(motiongraph_server_test_support motiongraph-server)
 target_compile_definitions(motiongraph_server_test_support PRIVATE
   MG_SERVER_BINARY="$<TARGET_FILE:motiongraph-server>"
@@ -43,7 +44,7 @@ add_executable(server_integration_test
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 target_link_libraries(server_integration_test PRIVATE
-  motiongraph_server_test_support motiongraph_warnings GTest::gtest_main
+  motiongraph_server_test_support motiongraph_warnings motiongraph_test_flags GTest::gtest_main
   PkgConfig::CPP_HTTPLIB)
 if(TARGET motiongraph_python_stubs)
   add_dependencies(server_integration_test motiongraph_python_stubs)
