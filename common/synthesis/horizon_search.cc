@@ -65,12 +65,39 @@ HorizonSearch::HorizonSearch(const MotionGraph& g, const EdgeTracks& t,
       end_(p.end()),
       cost_to_go_frames_(o.cost_to_go_s * g.frame_rate_hz()),
       lower_bound_(o.lower_bound && !o.exhaustive) {
-  cos_dh_.reserve(g.edges().size());
-  sin_dh_.reserve(g.edges().size());
-  for (const GraphEdge& e : g.edges()) {
-    cos_dh_.push_back(std::cos(e.dheading_rad));
-    sin_dh_.push_back(std::sin(e.dheading_rad));
+  hot_.reserve(g.edges().size());
+  for (std::size_t i = 0; i < g.edges().size(); ++i) {
+    const GraphEdge& e = g.edges()[i];
+    hot_.push_back(HotEdge{.begin = t.begin[i],
+                           .num_frames = e.num_frames,
+                           .to = e.to,
+                           .label = EdgeLabel(g, static_cast<int>(i)),
+                           .dx_m = e.dx_m,
+                           .dz_m = e.dz_m,
+                           .dheading_rad = e.dheading_rad,
+                           .end_arc = t.end_arc[i],
+                           .cos_dh = std::cos(e.dheading_rad),
+                           .sin_dh = std::sin(e.dheading_rad)});
   }
+  for (int core = 0; core < 2; ++core) {
+    std::vector<int>& begin = out_begin_[core];
+    begin.reserve(g.nodes().size() + 1);
+    for (std::size_t n = 0; n < g.nodes().size(); ++n) {
+      begin.push_back(static_cast<int>(out_[core].size()));
+      for (int e : g.out_edges(static_cast<int>(n))) {
+        if (Allowed(e) &&
+            (core == 0 || (!t.viable.empty() && t.viable[g.edges()[e].to])))
+          out_[core].push_back(e);
+      }
+    }
+    begin.push_back(static_cast<int>(out_[core].size()));
+  }
+}
+
+std::span<const int> HorizonSearch::UsableOut(int node) const {
+  const int k = req_.core_only ? 1 : 0;
+  return std::span<const int>(out_[k]).subspan(
+      out_begin_[k][node], out_begin_[k][node + 1] - out_begin_[k][node]);
 }
 
 bool HorizonSearch::Usable(int edge) const {
@@ -84,13 +111,13 @@ bool HorizonSearch::Usable(int edge) const {
 // returning false, once the state's error plus the edge's reaches `bound`.
 bool HorizonSearch::Evaluate(int edge, const State& s, int budget, double bound,
                              Child* out) const {
-  const GraphEdge& e = g_.edges()[edge];
-  const int begin = t_.begin[edge];
+  const HotEdge& e = hot_[edge];
+  const int begin = e.begin;
   const int frames = std::min(e.num_frames, budget);
   const double c = s.cos_h, sn = s.sin_h;
   const double px = s.pose.position_m.x, pz = s.pose.position_m.y;
   double err = 0, d2 = 0, x = px, z = pz;
-  const int label = labels_.wanted.empty() ? -1 : EdgeLabel(g_, edge);
+  const int label = labels_.wanted.empty() ? -1 : e.label;
   for (int i = 0; i < frames; ++i) {
     const glm::vec2 l = t_.local_xz[begin + i];
     x = px + l.x * c + l.y * sn;
@@ -204,7 +231,7 @@ double HorizonSearch::LowerBoundToCome(const Child& c,
 }
 
 State HorizonSearch::Next(const State& s, const Child& c) const {
-  const GraphEdge& e = g_.edges()[c.edge];
+  const HotEdge& e = hot_[c.edge];
   State n;
   n.node = e.to;
   // Advance(e, s.pose) without trigonometry: rotate the edge's displacement by
@@ -214,10 +241,10 @@ State HorizonSearch::Next(const State& s, const Child& c) const {
       s.pose.position_m +
       glm::dvec2(dx * s.cos_h + dz * s.sin_h, -dx * s.sin_h + dz * s.cos_h);
   n.pose.heading_rad = s.pose.heading_rad + e.dheading_rad;
-  const double cd = cos_dh_[c.edge], sd = sin_dh_[c.edge];
+  const double cd = e.cos_dh, sd = e.sin_dh;
   n.cos_h = s.cos_h * cd - s.sin_h * sd;
   n.sin_h = s.sin_h * cd + s.cos_h * sd;
-  n.arc = s.arc + t_.end_arc[c.edge];
+  n.arc = s.arc + e.end_arc;
   n.frames = s.frames + c.frames;
   n.error = s.error + c.error;
   return n;
@@ -230,7 +257,6 @@ void HorizonSearch::Expand(const State& s, const std::vector<int>* roots) {
   const int budget = run_n_ - s.frames;
   const double bound = ErrorBound(s);
   auto consider = [&](int edge) {
-    if (!Usable(edge)) return;
     Child c;
     if (!Evaluate(edge, s, budget, bound, &c)) return;
     if (lower_bound_ && !c.complete) {
@@ -240,9 +266,19 @@ void HorizonSearch::Expand(const State& s, const std::vector<int>* roots) {
     children_.push_back(c);
   };
   if (roots != nullptr) {
-    for (int e : *roots) consider(e);
+    for (int e : *roots) {
+      if (Usable(e)) consider(e);
+    }
   } else {
-    for (int e : g_.out_edges(s.node)) consider(e);
+    // The out-edges and their tracks lie anywhere in memory: ask for all of
+    // them before evaluating any, so the cache misses overlap.
+    const std::span<const int> out = UsableOut(s.node);
+    for (int e : out) __builtin_prefetch(&hot_[e]);
+    for (int e : out) {
+      __builtin_prefetch(&t_.local_xz[hot_[e].begin]);
+      __builtin_prefetch(&t_.arc[hot_[e].begin]);
+    }
+    for (int e : out) consider(e);
   }
   std::sort(children_.begin() + first, children_.end(),
             [](const Child& a, const Child& b) {
@@ -284,9 +320,11 @@ void HorizonSearch::Prime(const State& start, const std::vector<int>& seed) {
       }
     } else {
       if (s.node < 0) return;  // No start node: nothing to extend from.
-      for (int e : g_.out_edges(s.node)) {
+      // Only children that can still beat the incumbent: a walk through any
+      // other cannot improve the bound.
+      for (int e : UsableOut(s.node)) {
         Child c;
-        if (Usable(e) && Evaluate(e, s, run_n_ - s.frames, kInf, &c) &&
+        if (Evaluate(e, s, run_n_ - s.frames, best_objective_, &c) &&
             c.order < best.order)
           best = c;
       }

@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -154,7 +155,21 @@ class HorizonSearch {
     int via_frames;
   };
 
+  // What the search loop reads of an edge, in one place (one cache line
+  // instead of a miss in each of the graph's and the tracks' arrays).
+  struct HotEdge {
+    int begin;                       // EdgeTracks::begin
+    int num_frames;                  // GraphEdge::num_frames
+    int to;                          // GraphEdge::to
+    int label;                       // EdgeLabel
+    float dx_m, dz_m, dheading_rad;  // GraphEdge's end pose
+    float end_arc;                   // EdgeTracks::end_arc
+    double cos_dh, sin_dh;           // of dheading_rad
+  };
+
   bool Usable(int edge) const;
+  // The usable out-edges of `node` (Usable, for this run's core_only).
+  std::span<const int> UsableOut(int node) const;
   bool Evaluate(int edge, const State& s, int budget, double bound,
                 Child* out) const;
   double BestProgress(int frames, int node) const;
@@ -183,8 +198,12 @@ class HorizonSearch {
   const double cost_to_go_frames_;
   // SearchOptions::lower_bound.
   const bool lower_bound_;
-  // Per edge: cos and sin of its heading change.
-  std::vector<double> cos_dh_, sin_dh_;
+  // Per edge.
+  std::vector<HotEdge> hot_;
+  // Per node, its usable out-edges (allowed_; [1]: and into the locomotion
+  // core), as compressed rows: node n's are out_[k][out_begin_[k][n] ..
+  // out_begin_[k][n + 1]).
+  std::vector<int> out_begin_[2], out_[2];
 
   // The current run.
   HorizonRequest req_;

@@ -60,7 +60,11 @@ class Path {
     const double f = s * inv_spacing_;
     const std::size_t i = static_cast<std::size_t>(f);
     if (i + 1 >= points_.size()) return points_.back();
-    const double t = std::fmin(1.0, (s - i * spacing_) / step_length(i));
+    // Within a full step the fraction is f - i (no division: this is the
+    // search's innermost lookup); the final step may be shorter.
+    const double t = i + 2 == points_.size()
+                         ? std::fmin(1.0, (s - i * spacing_) / last_step_)
+                         : f - static_cast<double>(i);
     return points_[i] + (points_[i + 1] - points_[i]) * t;
   }
 
@@ -76,9 +80,6 @@ class Path {
   glm::dvec2 StartDirection(double fit_m = 0.3) const;
 
  private:
-  double step_length(std::size_t i) const {
-    return i + 2 == points_.size() ? last_step_ : spacing_;
-  }
   std::vector<glm::dvec2> points_;
   double spacing_ = 0.01;
   double inv_spacing_ = 100.0;
