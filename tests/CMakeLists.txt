@@ -7,7 +7,7 @@ include(GoogleTest)
 # mostly test files), the same code under test, and backtraces still name file and line.
 add_library(motiongraph_test_flags INTERFACE)
 target_compile_options(motiongraph_test_flags INTERFACE
-  $<$<CONFIG:RelWithDebInfo,Release>:-O1 -g1>)
+  "$<$<CONFIG:RelWithDebInfo,Release>:-O1;-g1>")
 
 add_library(motiongraph_test_util STATIC util/test_util.cc)
 target_include_directories(motiongraph_test_util PUBLIC ${PROJECT_SOURCE_DIR})

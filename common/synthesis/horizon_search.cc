@@ -103,6 +103,7 @@ std::span<const int> HorizonSearch::UsableOut(int node) const {
 bool HorizonSearch::Usable(int edge) const {
   // Stay in the locomotion core: never walk into a spot the character cannot
   // keep moving from (see EdgeTracks::viable).
+  // (A run is core_only only when the tracks have a core: viable is sized.)
   if (req_.core_only && !t_.viable[g_.edges()[edge].to]) return false;
   return Allowed(edge);
 }
@@ -273,7 +274,10 @@ void HorizonSearch::Expand(const State& s, const std::vector<int>* roots) {
     // The out-edges and their tracks lie anywhere in memory: ask for all of
     // them before evaluating any, so the cache misses overlap.
     const std::span<const int> out = UsableOut(s.node);
-    for (int e : out) __builtin_prefetch(&hot_[e]);
+    for (int e : out) {
+      __builtin_prefetch(&hot_[e]);
+      __builtin_prefetch(&hot_[e].sin_dh);  // a record may span two lines
+    }
     for (int e : out) {
       __builtin_prefetch(&t_.local_xz[hot_[e].begin]);
       __builtin_prefetch(&t_.arc[hot_[e].begin]);

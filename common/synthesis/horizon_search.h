@@ -155,8 +155,9 @@ class HorizonSearch {
     int via_frames;
   };
 
-  // What the search loop reads of an edge, in one place (one cache line
-  // instead of a miss in each of the graph's and the tracks' arrays).
+  // What the search loop reads of an edge, in one 40-byte record (one or two
+  // cache lines instead of a miss in each of the graph's and the tracks'
+  // arrays).
   struct HotEdge {
     int begin;                       // EdgeTracks::begin
     int num_frames;                  // GraphEdge::num_frames
@@ -164,7 +165,8 @@ class HorizonSearch {
     int label;                       // EdgeLabel
     float dx_m, dz_m, dheading_rad;  // GraphEdge's end pose
     float end_arc;                   // EdgeTracks::end_arc
-    double cos_dh, sin_dh;           // of dheading_rad
+    // std::cos and std::sin of dheading_rad (float, as they were computed).
+    float cos_dh, sin_dh;
   };
 
   bool Usable(int edge) const;
