@@ -12,7 +12,10 @@
 #   --mocap DIR|download|none  graphs baked from DIR (default $MOTIONGRAPH_DATA, else
 #                              ../shared/mocap beside the repository), fetched from CMU during
 #                              the build, or none (mount graphs/mocap at run time)
-#   --graphs "SPEC..."         graphs to bake (NAME=SUBDIR:GLOB@FPS; default walk-run)
+#   --graphs "SPEC..."         graphs to bake (NAME=SUBDIR:GLOB@FPS; default walk-run); with your
+#                              own mocap, e.g. --mocap ~/mocap --graphs "mine=bvh:*@30"
+#   --bake-flags "FLAGS"       more `motiongraph build` flags for the baked graphs, e.g.
+#                              "--bvh-scale 0.0254 --up-axis z" (units, up axis, --amc-fps)
 #   --tag NAME                 image name (default localhost/motiongraph-server:dev)
 #   --proxy                    also build the proxy image (deploy/nginx)
 #   --proxy-only               build only the proxy image
@@ -29,13 +32,14 @@ tag="localhost/motiongraph-server:dev"
 proxy_tag="localhost/motiongraph-proxy:dev"
 base="${MOTIONGRAPH_BASE_IMAGE:-localhost/debian-base:bookworm}"
 mocap="${MOTIONGRAPH_DATA:-$(cd "$repo/.." && pwd)/shared/mocap}"
-graphs=""
+graphs="" bake_flags=""
 server=1 proxy=0
 extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --mocap) mocap="$2"; shift ;;
     --graphs) graphs="$2"; shift ;;
+    --bake-flags) bake_flags="$2"; shift ;;
     --tag) tag="$2"; shift ;;
     --proxy) proxy=1 ;;
     --proxy-only) proxy=1 server=0 ;;
@@ -43,7 +47,7 @@ while [ $# -gt 0 ]; do
     --no-cache) extra+=(--no-cache) ;;
     --jobs) extra+=(--build-arg "JOBS=$2"); shift ;;
     --iidfile) extra+=(--iidfile "$2"); shift ;;
-    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,26p' "$0"; exit 0 ;;
     *) echo "build-image.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
   shift
@@ -65,10 +69,18 @@ if [ "$server" = 1 ]; then
     download|none) mode="$mocap"; context="$here/no-mocap" ;;
     *)
       mode=context; context="$mocap"
-      if [ ! -f "$context/16/16.asf" ]; then
-        echo "build-image: no mocap at '$context' (expected 16/16.asf there)." >&2
-        echo "  Use --mocap DIR, --mocap download (deploy/fetch-cmu-mocap.sh in the build)" >&2
-        echo "  or --mocap none (mount graphs or mocap at run time)." >&2
+      # The default graph needs CMU subject 16; graphs of your own need only their folders
+      # (bake-graphs.sh names a missing one).
+      if [ -z "$graphs" ] && [ ! -f "$context/16/16.asf" ]; then
+        echo "build-image: no mocap at '$context' (expected 16/16.asf there for the default" \
+             "walk-run graph)." >&2
+        echo "  Use --mocap DIR, --mocap download (deploy/fetch-cmu-mocap.sh in the build)," >&2
+        echo "  --graphs for your own mocap in DIR, or --mocap none (mount graphs or mocap at" >&2
+        echo "  run time)." >&2
+        exit 2
+      fi
+      if [ ! -d "$context" ] || [ -z "$(ls -A "$context")" ]; then
+        echo "build-image: --mocap '$context' is not a directory with mocap in it." >&2
         exit 2
       fi ;;
   esac
@@ -77,6 +89,7 @@ if [ "$server" = 1 ]; then
         --build-context "mocap=$context" --build-arg "MOCAP=$mode"
         --build-arg "BASE_IMAGE=$base" -t "$tag")
   [ -z "$graphs" ] || args+=(--build-arg "GRAPHS=$graphs")
+  [ -z "$bake_flags" ] || args+=(--build-arg "BAKE_BUILD_FLAGS=$bake_flags")
   echo "build-image: building $tag (graphs: $mode${context:+ from $context})"
   podman build "${args[@]}" "${extra[@]}" "$repo"
 fi

@@ -125,7 +125,12 @@ int RunBuild(BuildArgs& args, std::vector<std::string> tokens) {
   auto built = BuildMotionGraph(*in->sources.db, in->sources.clip_labels,
                                 in->options, in->build_info);
   bar->Finish();
-  if (!built.ok()) return Fail(built.status());
+  if (!built.ok()) {
+    // What was read (figure heights, unit and up-axis warnings) often says
+    // why no graph came out: a wrong --bvh-scale gives a figure 88 m tall.
+    PrintSourcesReport(in->sources);
+    return Fail(built.status());
+  }
   times.build = watch.Lap();
   if (absl::Status s = WriteGraphFile(args.out, built->graph); !s.ok())
     return Fail(s);

@@ -150,6 +150,36 @@ class CliTest(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertNotIn("following check", r.stdout)
 
+    def test_a_build_that_fails_shows_the_unit_warning(self):
+        # The real BVH take at twice its scale: no graph comes out, and the
+        # report says why (the figure's height) with the flag to fix it.
+        out = os.path.join(WORK, "cli-scale.mgraph")
+        r = run("build", "--data", os.path.join(DATA, "bvh"), "--clips",
+                "16_15", "--bvh-scale", "0.5", "--quiet", "--out", out)
+        self.assertEqual(r.returncode, 1, r.stdout)
+        self.assertIn("FAILED_PRECONDITION", r.stderr)
+        self.assertRegex(r.stdout, r"warning: skeleton '16_15' .*outside the "
+                         r"1.0-2.5 m of a person: .*--bvh-scale")
+        self.assertFalse(os.path.exists(out))
+        # The container's bake step passes BAKE_BUILD_FLAGS to the same build.
+        bake = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..",
+                            "..", "deploy", "container", "bake-graphs.sh")
+        baked = os.path.join(WORK, "baked")
+        os.makedirs(baked, exist_ok=True)
+        for flags, code in (("", 0), ("--bvh-scale 0.5", 1)):
+            r = subprocess.run(
+                ["bash", bake, "--mode", "context", "--mocap", DATA, "--out",
+                 baked, "--cli", BINARY, "b16=bvh:16_15@30"],
+                capture_output=True, text=True, timeout=300,
+                env=dict(os.environ, BAKE_BUILD_FLAGS=flags))
+            self.assertEqual(r.returncode, code, flags + r.stdout + r.stderr)
+            if code == 0:
+                self.assertTrue(
+                    os.path.exists(os.path.join(baked, "b16.mgraph")))
+        # The failing bake's flag reached the build: its figure is 0.5 m per
+        # unit.
+        self.assertIn("0.5 m per unit (--bvh-scale)", r.stdout)
+
     def test_sweep_writes_the_circle_radius_table(self):
         out_dir = os.path.join(WORK, "sweep")
         r = run("sweep", "--data", DATA, "--fps", "30", "--tables", "8",
