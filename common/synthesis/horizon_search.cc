@@ -4,6 +4,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 
@@ -64,21 +65,9 @@ HorizonSearch::HorizonSearch(const MotionGraph& g, const EdgeTracks& t,
       halt_r2_(o.halt_radius_m * o.halt_radius_m),
       end_(p.end()),
       cost_to_go_frames_(o.cost_to_go_s * g.frame_rate_hz()),
-      lower_bound_(o.lower_bound && !o.exhaustive) {
-  hot_.reserve(g.edges().size());
-  for (std::size_t i = 0; i < g.edges().size(); ++i) {
-    const GraphEdge& e = g.edges()[i];
-    hot_.push_back(HotEdge{.begin = t.begin[i],
-                           .num_frames = e.num_frames,
-                           .to = e.to,
-                           .label = EdgeLabel(g, static_cast<int>(i)),
-                           .dx_m = e.dx_m,
-                           .dz_m = e.dz_m,
-                           .dheading_rad = e.dheading_rad,
-                           .end_arc = t.end_arc[i],
-                           .cos_dh = std::cos(e.dheading_rad),
-                           .sin_dh = std::sin(e.dheading_rad)});
-  }
+      lower_bound_(o.lower_bound && !o.exhaustive),
+      hot_(t.search_edges) {
+  assert(hot_.size() == g.edges().size());
   for (int core = 0; core < 2; ++core) {
     std::vector<int>& begin = out_begin_[core];
     begin.reserve(g.nodes().size() + 1);

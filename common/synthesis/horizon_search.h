@@ -155,19 +155,7 @@ class HorizonSearch {
     int via_frames;
   };
 
-  // What the search loop reads of an edge, in one 40-byte record (one or two
-  // cache lines instead of a miss in each of the graph's and the tracks'
-  // arrays).
-  struct HotEdge {
-    int begin;                       // EdgeTracks::begin
-    int num_frames;                  // GraphEdge::num_frames
-    int to;                          // GraphEdge::to
-    int label;                       // EdgeLabel
-    float dx_m, dz_m, dheading_rad;  // GraphEdge's end pose
-    float end_arc;                   // EdgeTracks::end_arc
-    // std::cos and std::sin of dheading_rad (float, as they were computed).
-    float cos_dh, sin_dh;
-  };
+  using HotEdge = EdgeTracks::SearchEdge;
 
   bool Usable(int edge) const;
   // The usable out-edges of `node` (Usable, for this run's core_only).
@@ -200,8 +188,8 @@ class HorizonSearch {
   const double cost_to_go_frames_;
   // SearchOptions::lower_bound.
   const bool lower_bound_;
-  // Per edge.
-  std::vector<HotEdge> hot_;
+  // EdgeTracks::search_edges.
+  const std::vector<HotEdge>& hot_;
   // Per node, its usable out-edges (allowed_; [1]: and into the locomotion
   // core), as compressed rows: node n's are out_[k][out_begin_[k][n] ..
   // out_begin_[k][n + 1]).

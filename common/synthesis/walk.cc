@@ -117,6 +117,20 @@ EdgeTracks EdgeTracks::Build(const MotionGraph& g, double trajectory_s) {
           t.max_step_m, t.arc[t.begin[ei] + i] - t.arc[t.begin[ei] + i - 1]);
     }
   }
+  t.search_edges.reserve(edges.size());
+  for (std::size_t ei = 0; ei < edges.size(); ++ei) {
+    const GraphEdge& e = edges[ei];
+    t.search_edges.push_back(SearchEdge{.begin = t.begin[ei],
+                                        .num_frames = e.num_frames,
+                                        .to = e.to,
+                                        .label = g.clips()[e.clip].label,
+                                        .dx_m = e.dx_m,
+                                        .dz_m = e.dz_m,
+                                        .dheading_rad = e.dheading_rad,
+                                        .end_arc = t.end_arc[ei],
+                                        .cos_dh = std::cos(e.dheading_rad),
+                                        .sin_dh = std::sin(e.dheading_rad)});
+  }
   // Forward direction in the heading frame: the mean root velocity of the
   // clips.
   glm::dvec2 sum(0.0);

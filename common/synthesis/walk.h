@@ -65,6 +65,22 @@ struct EdgeTracks {
   std::vector<glm::vec2> local_xz;
   std::vector<float> arc;
   std::vector<float> end_arc;
+  // Per edge, what a search step reads of it, in one 40-byte record (one or
+  // two cache lines instead of a miss in each of the graph's arrays and the
+  // ones above): built once here, read by the branch and bound's inner loop.
+  struct SearchEdge {
+    int begin;       // begin[e]
+    int num_frames;  // GraphEdge::num_frames
+    int to;          // GraphEdge::to
+    // The label of the clip the edge plays (a transition's: the one it
+    // enters).
+    int label;
+    float dx_m, dz_m, dheading_rad;  // GraphEdge's end pose
+    float end_arc;                   // end_arc[e]
+    // std::cos and std::sin of dheading_rad.
+    float cos_dh, sin_dh;
+  };
+  std::vector<SearchEdge> search_edges;
   // The direction the character walks in, in the root's heading frame (unit;
   // measured over the database), used to face a walk along a path.
   glm::dvec2 forward{0.0, 1.0};
