@@ -68,6 +68,7 @@ struct EdgeTracks {
   // Per edge, what a search step reads of it, in one 40-byte record (one or
   // two cache lines instead of a miss in each of the graph's arrays and the
   // ones above): built once here, read by the branch and bound's inner loop.
+  // Whoever changes begin or end_arc after Build must rebuild it.
   struct SearchEdge {
     int begin;       // begin[e]
     int num_frames;  // GraphEdge::num_frames

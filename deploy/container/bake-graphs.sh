@@ -66,11 +66,15 @@ for spec in "${specs[@]}"; do
   # The server's build options (threshold auto, mirrored when the skeleton allows), so a baked
   # graph equals one the server builds; BAKE_BUILD_FLAGS adds the CLI's others (--bvh-scale,
   # --amc-fps).
-  args=(build --data "$data" --fps "$fps" --threshold auto --out "$out/$name.mgraph" --quiet)
+  # --threshold and --labels in BAKE_BUILD_FLAGS replace the server's (e.g. "--labels auto" for
+  # your own takes, which the built-in subject-16 labels do not name).
   read -r -a extra <<<"${BAKE_BUILD_FLAGS:-}"
+  given() { [[ " ${extra[*]} " =~ \ $1[=\ ] ]]; }
+  args=(build --data "$data" --fps "$fps" --out "$out/$name.mgraph" --quiet)
+  given --threshold || args+=(--threshold auto)
   args+=("${extra[@]}")
   [ -z "$glob" ] || args+=(--clips "$glob")
-  [ -z "$labels" ] || args+=(--labels "$labels")
+  [ -z "$labels" ] || given --labels || args+=(--labels "$labels")
   echo "bake-graphs: $name from $data ${glob:+clips $glob }at $fps Hz"
   "$cli" "${args[@]}"
 done

@@ -15,7 +15,9 @@
 #   --graphs "SPEC..."         graphs to bake (NAME=SUBDIR:GLOB@FPS; default walk-run); with your
 #                              own mocap, e.g. --mocap ~/mocap --graphs "mine=bvh:*@30"
 #   --bake-flags "FLAGS"       more `motiongraph build` flags for the baked graphs, e.g.
-#                              "--bvh-scale 0.0254 --up-axis z" (units, up axis, --amc-fps)
+#                              "--bvh-scale 0.0254 --up-axis z --labels auto" (units, up axis,
+#                              --amc-fps; --threshold and --labels replace the server's auto and
+#                              subject-16 labels; the rate comes from each SPEC's @FPS)
 #   --tag NAME                 image name (default localhost/motiongraph-server:dev)
 #   --proxy                    also build the proxy image (deploy/nginx)
 #   --proxy-only               build only the proxy image
@@ -47,7 +49,7 @@ while [ $# -gt 0 ]; do
     --no-cache) extra+=(--no-cache) ;;
     --jobs) extra+=(--build-arg "JOBS=$2"); shift ;;
     --iidfile) extra+=(--iidfile "$2"); shift ;;
-    -h|--help) sed -n '2,26p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,28p' "$0"; exit 0 ;;
     *) echo "build-image.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
   shift

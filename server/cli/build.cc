@@ -129,6 +129,7 @@ int RunBuild(BuildArgs& args, std::vector<std::string> tokens) {
     // What was read (figure heights, unit and up-axis warnings) often says
     // why no graph came out: a wrong --bvh-scale gives a figure 88 m tall.
     PrintSourcesReport(in->sources);
+    std::fflush(stdout);  // before the error on stderr, also in a piped log
     return Fail(built.status());
   }
   times.build = watch.Lap();
@@ -191,6 +192,9 @@ absl::StatusOr<LoadedBuild> LoadBuildInputs(const BuildInputArgs& args) {
   if (sources.labels_file == "none") {
     sources.labels_file.clear();
     sources.auto_labels = false;
+  } else if (sources.labels_file == "auto") {
+    sources.labels_file.clear();
+    sources.auto_labels = true;
   }
   if (!ParseUpAxis(args.up_axis, &sources.up_axis)) {
     return absl::InvalidArgumentError(
@@ -319,8 +323,8 @@ void AddBuildInputOptions(CLI::App* cmd, BuildInputArgs& a) {
   cmd->add_option("--weights", a.weights, "Joint weights, e.g. 'head=2,*=1'");
   cmd->add_option("--labels", a.sources.labels_file,
                   "Sidecar of '<clip glob> <label>' lines; 'none' for no "
-                  "labels (default: labels by root speed: idle, walk, run, "
-                  "jump)");
+                  "labels; 'auto' (the default) for labels by root speed: "
+                  "idle, walk, run, jump");
   cmd->add_option("--amc-fps", a.sources.amc_frame_rate_hz,
                   "Frame rate of AMC files (they do not store it)")
       ->capture_default_str();

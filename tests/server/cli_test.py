@@ -10,6 +10,7 @@ circle-radius table of `sweep`, checking exit codes, metrics and messages.
 import csv
 import json
 import os
+import shutil
 import subprocess
 import sys
 import unittest
@@ -154,6 +155,8 @@ class CliTest(unittest.TestCase):
         # The real BVH take at twice its scale: no graph comes out, and the
         # report says why (the figure's height) with the flag to fix it.
         out = os.path.join(WORK, "cli-scale.mgraph")
+        if os.path.exists(out):
+            os.remove(out)
         r = run("build", "--data", os.path.join(DATA, "bvh"), "--clips",
                 "16_15", "--bvh-scale", "0.5", "--quiet", "--out", out)
         self.assertEqual(r.returncode, 1, r.stdout)
@@ -165,20 +168,26 @@ class CliTest(unittest.TestCase):
         bake = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..",
                             "..", "deploy", "container", "bake-graphs.sh")
         baked = os.path.join(WORK, "baked")
-        os.makedirs(baked, exist_ok=True)
-        for flags, code in (("", 0), ("--bvh-scale 0.5", 1)):
+        shutil.rmtree(baked, ignore_errors=True)
+        os.makedirs(baked)
+        for flags, code in (("--labels auto", 0), ("--bvh-scale 0.5", 1)):
+            labels = os.path.join(os.path.dirname(bake), "..", "graphs",
+                                  "subject16.labels")
             r = subprocess.run(
                 ["bash", bake, "--mode", "context", "--mocap", DATA, "--out",
-                 baked, "--cli", BINARY, "b16=bvh:16_15@30"],
+                 baked, "--cli", BINARY, "--labels", labels,
+                 "b16=bvh:16_15@30"],
                 capture_output=True, text=True, timeout=300,
                 env=dict(os.environ, BAKE_BUILD_FLAGS=flags))
             self.assertEqual(r.returncode, code, flags + r.stdout + r.stderr)
             if code == 0:
+                # The flag replaced the image's subject-16 labels.
                 self.assertTrue(
                     os.path.exists(os.path.join(baked, "b16.mgraph")))
-        # The failing bake's flag reached the build: its figure is 0.5 m per
-        # unit.
-        self.assertIn("0.5 m per unit (--bvh-scale)", r.stdout)
+                self.assertIn("labels: automatic by root speed", r.stdout)
+            else:
+                # The flag reached the build: its figure is 0.5 m per unit.
+                self.assertIn("0.5 m per unit (--bvh-scale)", r.stdout)
 
     def test_sweep_writes_the_circle_radius_table(self):
         out_dir = os.path.join(WORK, "sweep")
