@@ -41,6 +41,8 @@ absl::Status RandomWalkHandler::Produce(const LoadedGraph& g,
   options.max_frames = plan.frames;
   options.cancel = queue.cancel_flag();
   options.motion = plan.motion;
+  // A stopped stream's motion and metrics are never sent.
+  options.motion.finish_when_stopped = false;
   return ProduceSynthesisStream(
       g, plan.global_positions,
       [&](const MotionChunkCallback& on_chunk) {

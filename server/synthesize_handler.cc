@@ -40,10 +40,13 @@ absl::Status SynthesizeHandler::Produce(const LoadedGraph& g,
                                         StreamQueue& queue) {
   SearchOptions search = plan.search;
   search.cancel = queue.cancel_flag();
+  // A stopped stream's motion and metrics are never sent.
+  SynthesisOptions synthesis = plan.synthesis;
+  synthesis.motion.finish_when_stopped = false;
   return ProduceSynthesisStream(
       g, plan.global_positions,
       [&](const MotionChunkCallback& on_chunk) {
-        return SynthesizePath(g, plan.path, search, plan.synthesis, on_chunk);
+        return SynthesizePath(g, plan.path, search, synthesis, on_chunk);
       },
       queue);
 }

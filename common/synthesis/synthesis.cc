@@ -170,6 +170,13 @@ absl::StatusOr<SynthesisResult> SynthesizePath(
         return !stopped;
       });
   if (!found.ok()) return found.status();
+  if ((stopped || found->cancelled) && !mo.finish_when_stopped) {
+    SynthesisResult result;
+    result.search = *std::move(found);
+    result.search.cancelled = true;
+    result.metrics.outcome = Outcome::kCancelled;
+    return result;
+  }
   // A search that ended without a final chunk (cancelled): the frames still
   // held back become final, and the caller sees them unless it stopped.
   if (!finished) {
@@ -263,6 +270,11 @@ absl::StatusOr<SynthesisResult> SynthesizeRandomWalk(
       cancelled = true;
       break;
     }
+  }
+  if (cancelled && !mo.finish_when_stopped) {
+    result.search.cancelled = true;
+    result.metrics.outcome = Outcome::kCancelled;
+    return result;
   }
   if (next < walk->edges.size() || cancelled) stream.Finish();
   // The walk as played (a cancel keeps only the edges made).

@@ -70,6 +70,12 @@ struct MotionOptions {
   FootskateOptions footskate;
   // How transition edges are played (walk.h).
   TransitionBlend transition_blend = TransitionBlend::kLinear;
+  // A synthesis stopped early (cancelled, or its chunk callback returned
+  // false) still cleans the frames it held back and measures the motion so
+  // far. Off, it returns at once with only the search's result and
+  // Outcome::kCancelled: for a caller that discards both (the server frees
+  // the cancelled stream's worker sooner).
+  bool finish_when_stopped = true;
 };
 
 // Options of a synthesis beyond the search's own.

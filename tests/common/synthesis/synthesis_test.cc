@@ -144,6 +144,19 @@ TEST(SynthesizePathTest, OutcomesSayWhyAWalkDidNotFollow) {
   EXPECT_EQ(r.metrics.outcome, Outcome::kCancelled);
   EXPECT_GT(r.motion.num_frames(), 0);
   EXPECT_EQ(r.metrics.frames, r.motion.num_frames());
+  // A caller that discards a stopped synthesis (the server) gets it back at
+  // once: cancelled, no motion cleaned or measured.
+  SynthesisOptions discard;
+  discard.motion.finish_when_stopped = false;
+  chunks = 0;
+  ASSERT_OK_AND_ASSIGN(
+      r, SynthesizePath(g, line, SearchOptions{}, discard,
+                        [&](const MotionChunk&) { return ++chunks < 1; }));
+  EXPECT_EQ(chunks, 1);
+  EXPECT_EQ(r.metrics.outcome, Outcome::kCancelled);
+  EXPECT_TRUE(r.search.cancelled);
+  EXPECT_EQ(r.motion.num_frames(), 0);
+  EXPECT_EQ(r.metrics.frames, 0);
   // Out-of-range options are the search's InvalidArgument, naming the field.
   SynthesisOptions bad;
   bad.follow_tolerance_m = 0;
