@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "common/base/file_io.h"
@@ -40,6 +41,22 @@ struct ImportArgs {
   double export_scale = 0.01;
   bool quiet = false;
 };
+
+// The import's reading options as `build` flags, so the suggested build reads
+// the same clips the same way (only those not at their defaults).
+std::string ReadingFlags(const ImportArgs& a) {
+  const GraphSourceOptions defaults;
+  const GraphSourceOptions& s = a.sources;
+  std::string out;
+  if (!s.clip_glob.empty())
+    absl::StrAppend(&out, " --clips '", s.clip_glob, "'");
+  if (s.bvh_metres_per_unit != defaults.bvh_metres_per_unit)
+    absl::StrAppendFormat(&out, " --bvh-scale %.6g", s.bvh_metres_per_unit);
+  if (s.amc_frame_rate_hz != defaults.amc_frame_rate_hz)
+    absl::StrAppendFormat(&out, " --amc-fps %.6g", s.amc_frame_rate_hz);
+  if (a.up_axis != "y") absl::StrAppend(&out, " --up-axis ", a.up_axis);
+  return out;
+}
 
 // Share of frames with a foot joint within 5 cm of the floor and slower than
 // 0.3 m/s (the contact rule of common/synthesis/metrics.h).
@@ -163,12 +180,12 @@ void PrintGroup(const MocapCollection& m, int g, const ImportArgs& a) {
         100 * ChosenShownFraction(r.threshold), r.threshold.rms_m,
         r.dropped_clips.size());
   }
-  std::printf("  build: motiongraph build --data %s%s --out %s.mgraph\n",
+  std::printf("  build: motiongraph build --data %s%s%s --out %s.mgraph\n",
               a.paths.size() == 1 ? a.paths[0].c_str() : "DIR",
               m.groups.size() > 1
                   ? absl::StrCat(" --skeleton ", group.skeletons.name).c_str()
                   : "",
-              FileName(group.skeletons.name).c_str());
+              ReadingFlags(a).c_str(), FileName(group.skeletons.name).c_str());
 }
 
 int BuildAll(const MocapCollection& m, const ImportArgs& a) {

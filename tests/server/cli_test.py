@@ -164,6 +164,14 @@ class CliTest(unittest.TestCase):
         self.assertRegex(r.stdout, r"warning: skeleton '16_15' .*outside the "
                          r"1.0-2.5 m of a person: .*--bvh-scale")
         self.assertFalse(os.path.exists(out))
+        # `import` warns the same way, and the build it suggests reads the
+        # clips as it did.
+        r = run("import", os.path.join(DATA, "bvh"), "--clips", "16_15",
+                "--bvh-scale", "0.5")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("outside the 1.0-2.5 m of a person", r.stdout + r.stderr)
+        self.assertRegex(r.stdout, r"build: motiongraph build --data \S+ "
+                         r"--clips '16_15' --bvh-scale 0.5 --out ")
         # The container's bake step passes BAKE_BUILD_FLAGS to the same build.
         bake = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..",
                             "..", "deploy", "container", "bake-graphs.sh")
