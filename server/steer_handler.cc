@@ -233,8 +233,10 @@ grpc::Status SteerHandler::Run() {
   run->stopping = env_.stopping;
   std::shared_ptr<SteeringSession> owned = std::move(*session);
   run->session = owned.get();
+  // Read before the worker may run (it frees the session when it ends).
+  labels_.assign(owned->labels().begin(), owned->labels().end());
   const bool accepted = resources_.pool()->TrySubmit(
-      [queue, inbox, run, owned, keep = *graph] {
+      [queue, inbox, run, owned, keep = *graph]() mutable {
         if (!queue->BeginProducing()) return;
         absl::Status status;
         try {
@@ -243,6 +245,11 @@ grpc::Status SteerHandler::Run() {
           status = absl::InternalError(
               absl::StrCat("the steering session failed: ", e.what()));
         }
+        // The session is freed before the stream can end: a client that
+        // starts its next session as soon as this one ends finds the worker
+        // free (freeing it after Finish kept the worker busy that long).
+        run->session = nullptr;
+        owned.reset();
         queue->Finish(std::move(status));
       },
       [queue] { return queue->closed(); });
@@ -254,7 +261,6 @@ grpc::Status SteerHandler::Run() {
                                        "(--max-steer-sessions); retry later")));
   }
   graph_ = *graph;
-  labels_.assign(run->session->labels().begin(), run->session->labels().end());
   inbox->Proceed();
 
   SynthesizeResponse header;

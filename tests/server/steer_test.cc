@@ -282,7 +282,9 @@ TEST_F(SteerTest, LimitsEndOrRefuseSessions) {
   EXPECT_THAT(refused.status.error_message(),
               ::testing::HasSubstr("--max-steer-sessions"));
 
-  // A client that sends nothing after start is ended after the idle time.
+  // A client that sends nothing after start is ended after the idle time
+  // (once the sessions above have freed the one steering worker).
+  ASSERT_GE(WaitForNoActiveStreams(*stub_, std::chrono::seconds(3)), 0);
   SteerScript idle;
   idle.start = SteerStartFor(kGraph);
   const auto t0 = std::chrono::steady_clock::now();
@@ -293,7 +295,9 @@ TEST_F(SteerTest, LimitsEndOrRefuseSessions) {
   EXPECT_GE(SecondsSince(t0), 1.0);
   EXPECT_LT(SecondsSince(t0), 4.0);
 
-  // Inputs faster than --max-steer-input-hz.
+  // Inputs faster than --max-steer-input-hz (the idle session's worker freed
+  // first: a busy one would refuse it for --max-steer-sessions instead).
+  ASSERT_GE(WaitForNoActiveStreams(*stub_, std::chrono::seconds(3)), 0);
   SteerScript flood;
   flood.start = SteerStartFor(kGraph);
   for (int i = 0; i < 40; ++i) {
