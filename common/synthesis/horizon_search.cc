@@ -66,21 +66,25 @@ HorizonSearch::HorizonSearch(const MotionGraph& g, const EdgeTracks& t,
       end_(p.end()),
       cost_to_go_frames_(o.cost_to_go_s * g.frame_rate_hz()),
       lower_bound_(o.lower_bound && !o.exhaustive),
-      hot_(t.search_edges) {
-  assert(hot_.size() == g.edges().size());
-  for (int core = 0; core < 2; ++core) {
-    std::vector<int>& begin = out_begin_[core];
-    begin.reserve(g.nodes().size() + 1);
-    for (std::size_t n = 0; n < g.nodes().size(); ++n) {
-      begin.push_back(static_cast<int>(out_[core].size()));
-      for (int e : g.out_edges(static_cast<int>(n))) {
-        if (Allowed(e) &&
-            (core == 0 || (!t.viable.empty() && t.viable[g.edges()[e].to])))
-          out_[core].push_back(e);
-      }
+      edges_(t.search_edges) {
+  assert(edges_.size() == g.edges().size());
+}
+
+// Builds the usable out-edge rows of one mode (k = 1: only into the
+// locomotion core) the first time a run needs them: most searches use one.
+void HorizonSearch::BuildUsableOut(int k) {
+  std::vector<int>& begin = out_begin_[k];
+  if (!begin.empty()) return;
+  begin.reserve(g_.nodes().size() + 1);
+  for (std::size_t n = 0; n < g_.nodes().size(); ++n) {
+    begin.push_back(static_cast<int>(out_[k].size()));
+    for (int e : g_.out_edges(static_cast<int>(n))) {
+      if (Allowed(e) &&
+          (k == 0 || (!t_.viable.empty() && t_.viable[g_.edges()[e].to])))
+        out_[k].push_back(e);
     }
-    begin.push_back(static_cast<int>(out_[core].size()));
   }
+  begin.push_back(static_cast<int>(out_[k].size()));
 }
 
 std::span<const int> HorizonSearch::UsableOut(int node) const {
@@ -101,7 +105,7 @@ bool HorizonSearch::Usable(int edge) const {
 // returning false, once the state's error plus the edge's reaches `bound`.
 bool HorizonSearch::Evaluate(int edge, const State& s, int budget, double bound,
                              Child* out) const {
-  const HotEdge& e = hot_[edge];
+  const EdgeTracks::SearchEdge& e = edges_[edge];
   const int begin = e.begin;
   const int frames = std::min(e.num_frames, budget);
   const double c = s.cos_h, sn = s.sin_h;
@@ -221,7 +225,7 @@ double HorizonSearch::LowerBoundToCome(const Child& c,
 }
 
 State HorizonSearch::Next(const State& s, const Child& c) const {
-  const HotEdge& e = hot_[c.edge];
+  const EdgeTracks::SearchEdge& e = edges_[c.edge];
   State n;
   n.node = e.to;
   // Advance(e, s.pose) without trigonometry: rotate the edge's displacement by
@@ -264,12 +268,12 @@ void HorizonSearch::Expand(const State& s, const std::vector<int>* roots) {
     // them before evaluating any, so the cache misses overlap.
     const std::span<const int> out = UsableOut(s.node);
     for (int e : out) {
-      __builtin_prefetch(&hot_[e]);
-      __builtin_prefetch(&hot_[e].sin_dh);  // a record may span two lines
+      __builtin_prefetch(&edges_[e]);
+      __builtin_prefetch(&edges_[e].sin_dh);  // a record may span two lines
     }
     for (int e : out) {
-      __builtin_prefetch(&t_.local_xz[hot_[e].begin]);
-      __builtin_prefetch(&t_.arc[hot_[e].begin]);
+      __builtin_prefetch(&t_.local_xz[edges_[e].begin]);
+      __builtin_prefetch(&t_.arc[edges_[e].begin]);
     }
     for (int e : out) consider(e);
   }
@@ -342,6 +346,7 @@ void HorizonSearch::Prime(const State& start, const std::vector<int>& seed) {
 
 void HorizonSearch::Run(const HorizonRequest& request) {
   req_ = request;
+  BuildUsableOut(req_.core_only ? 1 : 0);
   run_n_ = req_.horizon_frames > 0 ? std::min(req_.horizon_frames, n_) : n_;
   best_objective_ = kInf;
   best_ = HorizonWalk{};

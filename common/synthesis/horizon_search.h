@@ -155,11 +155,11 @@ class HorizonSearch {
     int via_frames;
   };
 
-  using HotEdge = EdgeTracks::SearchEdge;
-
   bool Usable(int edge) const;
-  // The usable out-edges of `node` (Usable, for this run's core_only).
+  // The usable out-edges of `node` (Usable, for this run's core_only; built
+  // by Run).
   std::span<const int> UsableOut(int node) const;
+  void BuildUsableOut(int k);
   bool Evaluate(int edge, const State& s, int budget, double bound,
                 Child* out) const;
   double BestProgress(int frames, int node) const;
@@ -189,7 +189,7 @@ class HorizonSearch {
   // SearchOptions::lower_bound.
   const bool lower_bound_;
   // EdgeTracks::search_edges.
-  const std::vector<HotEdge>& hot_;
+  const std::vector<EdgeTracks::SearchEdge>& edges_;
   // Per node, its usable out-edges (allowed_; [1]: and into the locomotion
   // core), as compressed rows: node n's are out_[k][out_begin_[k][n] ..
   // out_begin_[k][n + 1]).
