@@ -16,6 +16,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // segment as a start and costs most of a search; 256 greedy walks instead of 4
 // cut its expansions by 20% on the 1.41 m circle and the 14.1 m line.
 constexpr std::size_t kFirstHorizonPrimes = 256;
+// The lower bound on what a partial walk's frames still to come must add looks
+// the path up once per block of this many seconds of frames (0.125 s: 4 frames
+// at 30 Hz; blocks of 3-6 frames cost the same on the hard-path suite, per
+// frame lookups 20% more).
+constexpr double kBoundBlockS = 0.125;
 // Expansions between checks of the clock and the cancel flag.
 constexpr std::int64_t kCheckEvery = 1024;
 
@@ -66,7 +71,9 @@ HorizonSearch::HorizonSearch(const MotionGraph& g, const EdgeTracks& t,
       end_(p.end()),
       cost_to_go_frames_(o.cost_to_go_s * g.frame_rate_hz()),
       lower_bound_(o.lower_bound && !o.exhaustive),
-      edges_(t.search_edges) {
+      edges_(t.search_edges),
+      bound_block_frames_(std::max(
+          1, static_cast<int>(std::lround(kBoundBlockS * g.frame_rate_hz())))) {
   assert(edges_.size() == g.edges().size());
 }
 
@@ -194,31 +201,69 @@ double HorizonSearch::TerminalCost(double d2) const {
 }
 
 // What the frames after child `c` (which leaves the walk at `next`) must add
-// at least. From the child's last frame at deviation d, k frames on the root
-// has moved at most the arc it covers, and so has its path point (P is
-// parametrised by arc length): the deviation is at least d − 2·(arc covered),
-// and the arc is at most the edge's last step g plus max_progress(k, node)
-// (EdgeTracks, exact per node). Frames after the first possible halt do not
-// count, nor does the terminal cost when a halt is possible in the horizon.
-double HorizonSearch::LowerBoundToCome(const Child& c,
-                                       const State& next) const {
+// at least. From the child's last frame (root x, arc a), k frames on the root
+// has covered some arc m ≤ M_k, where M_k is the edge's last step g plus
+// max_progress(k, node) (EdgeTracks, exact per node), and lies within m of x;
+// its path point is P(a + m). So its deviation is at least
+// f(m) = |P(a + m) − x| − m, and f never increases with m (P is parametrised
+// by arc length, so |P(a + m) − x| grows by at most 1 per unit of m): the
+// deviation k frames on is at least f(M_k). The weaker d − 2·M_k (d: the
+// last frame's deviation) follows from it; f keeps a root that lags behind
+// its path point or stands beside the path far above it (on a straight path
+// a lag of e stays e: the path point moves on as fast as the root can). Frames
+// are taken in blocks of bound_block_frames_, each charged the bound at its
+// last frame (the bound only decreases), so the path is looked up once per
+// block. Frames after the first possible halt do not count, nor does the
+// terminal cost when a halt is possible in the horizon. Stops early once the
+// sum reaches `need` (a partial sum is still a lower bound).
+double HorizonSearch::LowerBoundToCome(const Child& c, const State& next,
+                                       double need) const {
   if (!lower_bound_ || c.complete) return 0.0;
   // Float tracks: a millimetre of slack per frame keeps the bound admissible.
   constexpr double kSlackM = 1e-3;
-  const double d = std::sqrt(c.last_d2);
   const double g = next.arc - c.last_arc;
   const double to_end = glm::length(c.last_xz - end_);
   const int left = run_n_ - next.frames;
-  double sum = 0, last = d;
-  for (int k = 1; k <= left; ++k) {
-    const double moved = g + BestProgress(k, next.node) + kSlackM * k;
-    const double lb = d - 2 * moved;
-    if (c.last_arc + moved >= halt_arc_ && to_end - moved <= o_.halt_radius_m) {
-      // A walk could halt at this frame: it counts, nothing after it.
-      return lb > 0 ? sum + lb * lb : sum;
-    }
+  // BestProgress(k, next.node), read straight from the node's row while the
+  // exact table lasts.
+  const bool exact = req_.core_only && next.node >= 0;
+  const int exact_frames = exact ? std::min(left, t_.progress_frames) : 0;
+  const float* row = exact ? t_.max_progress_row(next.node) : nullptr;
+  auto moved_after = [&](int k) {
+    const double progress =
+        k <= exact_frames
+            ? row[k]
+            : (exact ? row[exact_frames] + (k - exact_frames) * t_.max_step_m
+                     : k * t_.max_step_m);
+    return g + progress + kSlackM * k;
+  };
+  auto may_halt = [&](double moved) {
+    return c.last_arc + moved >= halt_arc_ &&
+           to_end - moved <= o_.halt_radius_m;
+  };
+  // The bound never exceeds the last deviation d: when even d at every frame
+  // could not cut the child, it is not computed (0 is a bound too; the
+  // incumbent rarely improves enough before the child is explored for a
+  // computed one to cut it then: 2% less CPU on the hard-path suite).
+  if (left * c.last_d2 + TerminalCost(c.last_d2) < need) return 0.0;
+  const double d = std::sqrt(c.last_d2);
+  double sum = 0, last = 0;
+  for (int k0 = 1; k0 <= left; k0 += bound_block_frames_) {
+    const int k1 = std::min(left, k0 + bound_block_frames_ - 1);
+    const double moved = moved_after(k1);
+    const double lb =
+        std::max(glm::length(p_.At(c.last_arc + moved) - c.last_xz) - moved,
+                 d - 2 * moved);
     if (lb <= 0) return sum;  // no later frame adds anything either
-    sum += lb * lb;
+    if (may_halt(moved)) {
+      // A walk could halt in this block: the frames up to the first such
+      // frame count, nothing after it.
+      int k = k0;
+      while (k < k1 && !may_halt(moved_after(k))) ++k;
+      return sum + (k - k0 + 1) * lb * lb;
+    }
+    sum += (k1 - k0 + 1) * lb * lb;
+    if (sum >= need) return sum;
     last = lb;
   }
   return sum + TerminalCost(last * last);
@@ -254,7 +299,7 @@ void HorizonSearch::Expand(const State& s, const std::vector<int>* roots) {
     Child c;
     if (!Evaluate(edge, s, budget, bound, &c)) return;
     if (lower_bound_ && !c.complete) {
-      c.to_come = LowerBoundToCome(c, Next(s, c));
+      c.to_come = LowerBoundToCome(c, Next(s, c), bound - s.error - c.error);
       if (s.error + c.error + c.to_come >= bound) return;
     }
     children_.push_back(c);

@@ -164,7 +164,8 @@ class HorizonSearch {
                 Child* out) const;
   double BestProgress(int frames, int node) const;
   double TerminalCost(double d2) const;
-  double LowerBoundToCome(const Child& c, const State& next) const;
+  // Stops early once the bound reaches `need` (what would cut the child).
+  double LowerBoundToCome(const Child& c, const State& next, double need) const;
   double Objective(double error, const Child& last) const;
   double ErrorBound(const State& s) const;
   State Next(const State& s, const Child& c) const;
@@ -190,6 +191,8 @@ class HorizonSearch {
   const bool lower_bound_;
   // EdgeTracks::search_edges.
   const std::vector<EdgeTracks::SearchEdge>& edges_;
+  // Frames per block of LowerBoundToCome (kBoundBlockS).
+  const int bound_block_frames_;
   // Per node, its usable out-edges (allowed_; [1]: and into the locomotion
   // core), as compressed rows: node n's are out_[k][out_begin_[k][n] ..
   // out_begin_[k][n + 1]).

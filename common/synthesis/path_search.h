@@ -85,8 +85,9 @@ struct SearchOptions {
   // The search stays exact for this objective. 0: Kovar's objective.
   double cost_to_go_s = search_parameters::kCostToGo.default_value;
   // Prune partial walks by an admissible lower bound on the error their frames
-  // still to come must add (HorizonSearch::LowerBoundToCome): the deviation
-  // can shrink by at most twice the arc the walk covers. Exact either way.
+  // still to come must add (HorizonSearch::LowerBoundToCome): a root that
+  // covers arc m stays within m of where it was while its path point moves m
+  // along the path. Exact either way.
   bool lower_bound = true;
   bool exhaustive =
       false;  // No pruning at all (the reference for tests and benchmarks).

@@ -158,10 +158,9 @@ void EdgeTracks::ComputeProgress(const MotionGraph& g, double speed_m_s,
   // Greatest fixpoint: drop nodes that cannot make the progress using viable
   // nodes only, and recompute until nothing changes (a few rounds in practice).
   for (int round = 0; round < 64; ++round) {
-    max_progress_m.assign(
-        static_cast<std::size_t>(progress_frames + 1) * num_nodes, 0.0f);
+    const std::size_t stride = static_cast<std::size_t>(progress_frames) + 1;
+    max_progress_m.assign(stride * num_nodes, 0.0f);
     for (int tf = 1; tf <= progress_frames; ++tf) {
-      float* row = &max_progress_m[static_cast<std::size_t>(tf) * num_nodes];
       for (std::size_t ei = 0; ei < edges.size(); ++ei) {
         const GraphEdge& e = edges[ei];
         if (!viable[e.to] && e.num_frames < tf)
@@ -170,12 +169,10 @@ void EdgeTracks::ComputeProgress(const MotionGraph& g, double speed_m_s,
         if (tf <= e.num_frames) {
           gain = arc[begin[ei] + tf - 1];
         } else {
-          gain = end_arc[ei] +
-                 max_progress_m[static_cast<std::size_t>(tf - e.num_frames) *
-                                    num_nodes +
-                                e.to];
+          gain = end_arc[ei] + max_progress(tf - e.num_frames, e.to);
         }
-        row[e.from] = std::max(row[e.from], gain);
+        float& best = max_progress_m[e.from * stride + tf];
+        best = std::max(best, gain);
       }
     }
     bool changed = false;

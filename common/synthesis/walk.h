@@ -102,9 +102,18 @@ struct EdgeTracks {
   // since its first), for t up to progress_frames. Computed by dynamic
   // programming over edges, O(frames x edges).
   int progress_frames = 0;
-  std::vector<float> max_progress_m;  // (progress_frames + 1) x nodes
+  // Node-major, nodes x (progress_frames + 1): one node's row is contiguous
+  // (the search's lower bound reads a row frame by frame).
+  std::vector<float> max_progress_m;
   float max_progress(int t, int node) const {
-    return max_progress_m[static_cast<std::size_t>(t) * num_nodes + node];
+    return max_progress_m[static_cast<std::size_t>(node) *
+                              (progress_frames + 1) +
+                          t];
+  }
+  // max_progress(0 .. progress_frames, node).
+  const float* max_progress_row(int node) const {
+    return &max_progress_m[static_cast<std::size_t>(node) *
+                           (progress_frames + 1)];
   }
   int num_nodes = 0;
   // The locomotion core: nodes from which the character can keep moving at

@@ -117,7 +117,9 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 // The lower bound prunes (fewer expansions over the random cases) and never
-// changes the walk found.
+// changes the walk found. It must prune more than half: the bound from the
+// path's shape does (0.37 of the expansions without a bound); the weaker
+// d − 2·M_k alone left 0.77.
 TEST(PathSearchTest, LowerBoundPrunesWithoutChangingTheWalk) {
   std::int64_t with_bound = 0, without = 0;
   ForEachRandomCase(23, 2, [&](const RandomCase& c) {
@@ -139,7 +141,7 @@ TEST(PathSearchTest, LowerBoundPrunesWithoutChangingTheWalk) {
   std::printf("[search] lower bound: %lld expansions against %lld without\n",
               static_cast<long long>(with_bound),
               static_cast<long long>(without));
-  EXPECT_LT(with_bound, without);
+  EXPECT_LT(with_bound, without / 2);
 }
 
 // The cost-to-go changes which walk is best: over one horizon, the walk found
