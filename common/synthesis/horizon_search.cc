@@ -242,9 +242,12 @@ double HorizonSearch::LowerBoundToCome(const Child& c, const State& next,
            to_end - moved <= o_.halt_radius_m;
   };
   // The bound never exceeds the last deviation d: when even d at every frame
-  // could not cut the child, it is not computed (0 is a bound too; the
-  // incumbent rarely improves enough before the child is explored for a
-  // computed one to cut it then: 2% less CPU on the hard-path suite).
+  // could not cut the child, it is not computed (0 is a bound too). Likewise
+  // below, block by block. A child that the full bound would cut now is always
+  // cut; only the value kept for later checks against a better incumbent is
+  // weaker, which costs almost nothing (expansions +0.2% on the hard-path
+  // suite) and saves most of the path lookups in a first horizon, where the
+  // bound rarely cuts (its first chunk: +10% CPU with full sums, none now).
   if (left * c.last_d2 + TerminalCost(c.last_d2) < need) return 0.0;
   const double d = std::sqrt(c.last_d2);
   double sum = 0, last = 0;
@@ -255,6 +258,10 @@ double HorizonSearch::LowerBoundToCome(const Child& c, const State& next,
         std::max(glm::length(p_.At(c.last_arc + moved) - c.last_xz) - moved,
                  d - 2 * moved);
     if (lb <= 0) return sum;  // no later frame adds anything either
+    // Every frame from k0 on is below lb: when even that could not cut the
+    // child, the rest is not computed (the partial sum is a bound too).
+    if (sum + (left - k0 + 1) * lb * lb + TerminalCost(lb * lb) < need)
+      return sum;
     if (may_halt(moved)) {
       // A walk could halt in this block: the frames up to the first such
       // frame count, nothing after it.
