@@ -91,7 +91,9 @@ inline std::string DataPath(const std::string& relative) {
 // tests/data in the source tree.
 std::string FixturePath(const std::string& name);
 
-// A fresh empty directory under the test temp dir.
+// A fresh empty directory under the test temp dir ($TEST_TMPDIR or /tmp, in
+// motiongraph_test_<pid>/). The process's directory is removed when it exits,
+// unless a test failed or MOTIONGRAPH_KEEP_TEST_FILES is set.
 std::string MakeTempDir(const std::string& name);
 
 }  // namespace motiongraph::testing
