@@ -9,14 +9,6 @@
 namespace motiongraph::testing {
 namespace {
 
-// A search that runs for seconds on the test graph: a long line with a deep
-// horizon.
-v1::SynthesizeRequest SlowRequest() {
-  v1::SynthesizeRequest r = LineRequest(100);
-  r.mutable_search()->set_horizon_s(3);
-  return r;
-}
-
 // The stop_ms values of the server's log lines for `code`.
 std::vector<double> StopMillis(const std::string& log,
                                const std::string& code) {
@@ -35,7 +27,7 @@ TEST_F(CancelTest, ClientCancelMidStreamStopsTheSearchPromptly) {
   StartServer();
   std::chrono::steady_clock::time_point cancelled_at;
   const StreamResult r =
-      Synthesize(*stub_, SlowRequest(), std::chrono::seconds(60),
+      Synthesize(*stub_, SlowSearchRequest(), std::chrono::seconds(60),
                  [&](grpc::ClientContext&, const StreamResult& so_far) {
                    if (so_far.chunks.size() < 2) return true;
                    cancelled_at = std::chrono::steady_clock::now();
@@ -63,7 +55,7 @@ TEST_F(CancelTest, DeadlineExceededStopsTheSearch) {
   StartServer();
   const auto t0 = std::chrono::steady_clock::now();
   const StreamResult r =
-      Synthesize(*stub_, SlowRequest(), std::chrono::milliseconds(600));
+      Synthesize(*stub_, SlowSearchRequest(), std::chrono::milliseconds(600));
   EXPECT_EQ(r.status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
   EXPECT_LT(SecondsSince(t0), 2.0);
   EXPECT_TRUE(r.header.has_value());
@@ -112,7 +104,7 @@ TEST_F(CancelTest, FullPoolAnswersResourceExhaustedImmediately) {
   grpc::ClientContext running;
   running.set_deadline(std::chrono::system_clock::now() +
                        std::chrono::seconds(60));
-  auto reader = stub_->Synthesize(&running, SlowRequest());
+  auto reader = stub_->Synthesize(&running, SlowSearchRequest());
   v1::SynthesizeResponse message;
   ASSERT_TRUE(reader->Read(&message) && message.has_header());
   ASSERT_TRUE(reader->Read(&message) && message.has_chunk());
@@ -149,7 +141,7 @@ TEST_F(CancelTest, FullPoolAnswersResourceExhaustedImmediately) {
 TEST_F(CancelTest, StreamLimitAnswersResourceExhausted) {
   StartServer({"--max-streams", "1"});
   grpc::ClientContext running;
-  auto reader = stub_->Synthesize(&running, SlowRequest());
+  auto reader = stub_->Synthesize(&running, SlowSearchRequest());
   v1::SynthesizeResponse message;
   ASSERT_TRUE(reader->Read(&message) && message.has_header());
   v1::RandomWalkRequest walk;

@@ -276,8 +276,7 @@ TEST_F(HardeningTest, Defect6UndecodableRequestsAreInvalidArgument) {
 // server exits as soon as the stream is done (not at the drain deadline).
 TEST_F(HardeningTest, Defect8HealthAnswersNotServingDuringTheDrain) {
   ASSERT_NO_FATAL_FAILURE(StartServer({"--drain-timeout-s", "60"}));
-  v1::SynthesizeRequest slow = LineRequest(100);
-  slow.mutable_search()->set_horizon_s(3);
+  const v1::SynthesizeRequest slow = SlowSearchRequest();
   grpc::ClientContext running;
   running.set_deadline(std::chrono::system_clock::now() +
                        std::chrono::seconds(60));

@@ -179,8 +179,7 @@ TEST_F(LifecycleTest, SigtermLetsAnInFlightStreamFinishAndExitsZero) {
 
 TEST_F(LifecycleTest, SigtermCancelsStreamsStillRunningAtTheDrainDeadline) {
   StartServer({"--drain-timeout-s", "0.5"});
-  v1::SynthesizeRequest request = LineRequest(100);
-  request.mutable_search()->set_horizon_s(3);
+  const v1::SynthesizeRequest request = SlowSearchRequest();
   std::chrono::steady_clock::time_point signalled_at;
   bool signalled = false;
   const StreamResult r =

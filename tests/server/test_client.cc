@@ -3,6 +3,7 @@
 
 #include <grpcpp/generic/generic_stub.h>
 
+#include <numbers>
 #include <thread>
 
 #include "absl/strings/str_cat.h"
@@ -143,6 +144,12 @@ v1::SynthesizeRequest FromPoints(const std::vector<glm::dvec2>& points,
 
 v1::SynthesizeRequest LineRequest(double length_m, const std::string& graph) {
   return FromPoints(LinePath(length_m), graph);
+}
+
+v1::SynthesizeRequest SlowSearchRequest() {
+  v1::SynthesizeRequest r = ZigzagRequest(2.0, 50, std::numbers::pi / 2);
+  r.mutable_search()->set_horizon_s(4);
+  return r;
 }
 
 v1::SynthesizeRequest CircleRequest(double radius_m, const std::string& graph) {

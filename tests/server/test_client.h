@@ -76,6 +76,13 @@ v1::SynthesizeRequest CircleRequest(double radius_m,
                                     const std::string& graph = "test");
 v1::SynthesizeRequest ZigzagRequest(double leg_m, int legs, double angle_rad,
                                     const std::string& graph = "test");
+// A search that runs for seconds on the test graph, for tests that stop one
+// midway: a 100 m zigzag of 2 m legs at the largest horizon the server
+// allows (4 s), whose steps each run into the search's CPU guard (0.5 s), so
+// it stays slow on a faster machine or search (3.8 s of CPU per 30 s of
+// motion here). A 100 m line with a 3 s horizon took 4.5 s before the
+// search's tighter bound and 0.1 s after, too short for a 0.6 s deadline.
+v1::SynthesizeRequest SlowSearchRequest();
 
 v1::GetServerStatsResponse Stats(Stub& stub, const std::string& token = "");
 std::int64_t CountOf(const v1::GetServerStatsResponse& stats,
