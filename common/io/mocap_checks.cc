@@ -128,11 +128,29 @@ void CheckGroup(const MocapLoadOptions& o, MocapCollection& m, int g) {
     m.warnings.push_back(std::move(line));
   };
   const double h = group.stature_m;
+  // A Z-up file read as Y-up stands on its XY plane: short along Y, long
+  // along a horizontal axis. Then its height and feet along Y mean nothing,
+  // so the advice is the up axis, with what the figure would measure with it.
+  const double ey = Median(extent_y), eh = Median(extent_h);
+  const bool looks_z_up =
+      o.up_axis == UpAxis::kY && eh > 1.5 * ey && ey < kMinFigureHeightM;
+  if (looks_z_up) {
+    Clip upright = m.clips[group.clips[0]].clip;
+    ConvertZUpToYUp(upright);
+    const FigureSize f = MeasureFigure(*first.skeleton, upright);
+    warn(absl::StrFormat(
+        "%s: the figure spans %.2f m horizontally but %.2f m vertically: it "
+        "may be lying down or Z-up (with --up-axis z it stands %.2f m tall, "
+        "feet at %.2f m)",
+        who, eh, ey, f.stature, f.floor));
+  }
   if (!(h >= kMinFigureHeightM && h <= kMaxFigureHeightM)) {
     std::string advice;
     const double mpu = first.skeleton->source().metres_per_unit;
     const UnitGuess better = GuessLengthUnit(h / mpu);
-    if (first.skeleton->source().format == SourceFormat::kBvh) {
+    if (looks_z_up) {
+      advice = ": measured along Y, which looks wrong (see --up-axis z)";
+    } else if (first.skeleton->source().format == SourceFormat::kBvh) {
       advice = better.plausible ? absl::StrFormat(
                                       ": if the file is in %s, pass "
                                       "--bvh-scale %.6g (a %.2f m figure)",
@@ -146,13 +164,6 @@ void CheckGroup(const MocapLoadOptions& o, MocapCollection& m, int g) {
         "%s: the figure is %.3g m tall in %s, outside the %.1f-%.1f m of a "
         "person%s",
         who, h, first.units, kMinFigureHeightM, kMaxFigureHeightM, advice));
-  }
-  const double ey = Median(extent_y), eh = Median(extent_h);
-  if (o.up_axis == UpAxis::kY && eh > 1.5 * ey && ey < kMinFigureHeightM) {
-    warn(absl::StrFormat(
-        "%s: the figure spans %.2f m horizontally but %.2f m vertically: it "
-        "may be lying down or Z-up (try --up-axis z)",
-        who, eh, ey));
   }
   if (std::fabs(group.floor_m) > std::max(0.1, 0.1 * h)) {
     warn(absl::StrFormat(

@@ -2,6 +2,8 @@
 // rewritten in other units.
 #include "common/io/figure_units.h"
 
+#include "absl/strings/match.h"
+#include "absl/strings/str_join.h"
 #include "common/io/bvh_reader.h"
 #include "common/io/mocap_loader.h"
 #include "tests/common/io/mocap_corpus.h"
@@ -95,10 +97,15 @@ TEST(UpAxisTest, ZUpFilesAreTurnedYUpAndFlaggedWhenNotSaid) {
   ASSERT_OK(WriteBvhFile(dir + "/zup.bvh", *m.group_skeleton(0), zup));
   std::vector<std::string> zpaths{dir};
   ASSERT_OK_AND_ASSIGN(MocapCollection as_y, LoadMocap(zpaths));
+  // Flagged with what the figure would measure upright, and no unit advice
+  // from a height measured along the wrong axis.
   bool flagged = false;
-  for (const std::string& w : as_y.warnings)
-    flagged |= absl::StrContains(w, "--up-axis z");
-  EXPECT_TRUE(flagged) << (as_y.warnings.empty() ? "" : as_y.warnings[0]);
+  for (const std::string& w : as_y.warnings) {
+    flagged |= absl::StrContains(w, "with --up-axis z it stands 1.7") ||
+               absl::StrContains(w, "with --up-axis z it stands 1.8");
+    EXPECT_THAT(w, ::testing::Not(::testing::HasSubstr("--bvh-scale")));
+  }
+  EXPECT_TRUE(flagged) << absl::StrJoin(as_y.warnings, "\n");
   MocapLoadOptions z;
   z.up_axis = UpAxis::kZ;
   ASSERT_OK_AND_ASSIGN(MocapCollection as_z, LoadMocap(zpaths, z));
