@@ -281,6 +281,7 @@ absl::Status Generate(AppState& state, NetworkPort& net) {
   request.set_path_spacing_m(s.path_spacing_m);
   v1::SearchParameters* search = request.mutable_search();
   search->set_horizon_s(s.horizon_s);
+  search->set_first_horizon_s(s.first_horizon_s);
   search->set_keep_ratio(s.keep_ratio);
   search->set_halt_radius_m(s.halt_radius_m);
   search->set_halt_min_fraction(s.halt_min_fraction);

@@ -78,6 +78,7 @@ struct AppState {
     // Search numbers (common/synthesis/search_parameters.h: defaults and
     // ranges defined once).
     float horizon_s = search_parameters::kHorizon.default_value;
+    float first_horizon_s = search_parameters::kFirstHorizon.default_value;
     float keep_ratio = search_parameters::kKeepRatio.default_value;
     float halt_radius_m = search_parameters::kHaltRadius.default_value;
     float halt_min_fraction = search_parameters::kHaltMinFraction.default_value;

@@ -67,6 +67,7 @@ std::optional<ClientOptions> ParseClientOptions(int argc, char** argv,
         ->capture_default_str();
   };
   search_option("--horizon", sp::kHorizon, o.horizon_s);
+  search_option("--first-horizon", sp::kFirstHorizon, o.first_horizon_s);
   search_option("--keep-ratio", sp::kKeepRatio, o.keep_ratio);
   search_option("--cost-to-go", sp::kCostToGo, o.cost_to_go_s);
   search_option("--halt-radius", sp::kHaltRadius, o.halt_radius_m);
@@ -184,6 +185,7 @@ absl::Status ApplyOptions(const ClientOptions& options, AppState& state) {
   AppState::Synthesis& s = state.synthesis;
   s.graph = options.graph;
   s.horizon_s = static_cast<float>(options.horizon_s);
+  s.first_horizon_s = static_cast<float>(options.first_horizon_s);
   s.keep_ratio = static_cast<float>(options.keep_ratio);
   s.cost_to_go_s = static_cast<float>(options.cost_to_go_s);
   s.halt_radius_m = static_cast<float>(options.halt_radius_m);

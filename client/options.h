@@ -37,6 +37,7 @@ struct ClientOptions {
   double preset_size_m = 0.0;  // 0: DefaultPresetSize().
   // Search numbers: defaults and ranges from search_parameters.h.
   double horizon_s = search_parameters::kHorizon.default_value;
+  double first_horizon_s = search_parameters::kFirstHorizon.default_value;
   double keep_ratio = search_parameters::kKeepRatio.default_value;
   double cost_to_go_s = search_parameters::kCostToGo.default_value;
   double halt_radius_m = search_parameters::kHaltRadius.default_value;

@@ -156,6 +156,11 @@ void DrawSynthesisPanel(AppState& state) {
   HelpMarker(
       "Search depth n of the incremental branch and bound: how far ahead each "
       "search looks.");
+  slider("First horizon", &s.first_horizon_s, sp::kFirstHorizon, "%.2f s");
+  HelpMarker(
+      "How far the first search looks (at most the horizon). The first frames "
+      "wait for it, and it tries every clip as the start, so a shorter one "
+      "shows motion sooner.");
   slider("Keep ratio", &s.keep_ratio, sp::kKeepRatio, "%.2f");
   HelpMarker(
       "Share m of each horizon's best walk that is committed before searching "
@@ -186,6 +191,7 @@ void DrawSynthesisPanel(AppState& state) {
     if (ImGui::SmallButton("Defaults")) {
       const AppState::Synthesis defaults;
       s.horizon_s = defaults.horizon_s;
+      s.first_horizon_s = defaults.first_horizon_s;
       s.keep_ratio = defaults.keep_ratio;
       s.halt_radius_m = defaults.halt_radius_m;
       s.halt_min_fraction = defaults.halt_min_fraction;

@@ -123,6 +123,8 @@ absl::Status CheckSearch(const motiongraph::v1::SearchParameters& p,
         "search.horizon_s ", o->horizon_s, " s exceeds this server's limit of ",
         limits.max_horizon_s, " s (--max-horizon-s)"));
   }
+  o->first_horizon_s = ValueOrDefault(p.first_horizon_s(), sp::kFirstHorizon);
+  MG_RETURN_IF_ERROR(check(sp::kFirstHorizon, o->first_horizon_s));
   o->keep_ratio = ValueOrDefault(p.keep_ratio(), sp::kKeepRatio);
   MG_RETURN_IF_ERROR(check(sp::kKeepRatio, o->keep_ratio));
   o->halt_radius_m = ValueOrDefault(p.halt_radius_m(), sp::kHaltRadius);

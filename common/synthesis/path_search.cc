@@ -36,6 +36,7 @@ absl::Status ValidateOptions(const SearchOptions& o) {
   namespace sp = search_parameters;
   for (const auto& [param, value] :
        {std::pair{&sp::kHorizon, o.horizon_s},
+        std::pair{&sp::kFirstHorizon, o.first_horizon_s},
         std::pair{&sp::kKeepRatio, o.keep_ratio},
         std::pair{&sp::kHaltRadius, o.halt_radius_m},
         std::pair{&sp::kHaltMinFraction, o.halt_min_fraction},
@@ -521,6 +522,11 @@ absl::StatusOr<SearchResult> SearchPath(
   const std::vector<int> roots = StartEdges(g, hs);
   const std::vector<int> levels =
       o.exhaustive ? std::vector<int>{n} : DeepeningLevels(n, fps);
+  // The first step looks first_horizon_s ahead (SearchOptions).
+  const int n_first = std::min(
+      n, std::max(1, static_cast<int>(std::lround(o.first_horizon_s * fps))));
+  const std::vector<int> first_levels =
+      o.exhaustive ? std::vector<int>{n_first} : DeepeningLevels(n_first, fps);
   c.state = StartState(p, t);
   std::vector<int> planned;  // edges the last horizon planned after its commit
   SearchResult& result = c.result;
@@ -528,8 +534,8 @@ absl::StatusOr<SearchResult> SearchPath(
     const bool first = result.horizons == 0;
     bool cut = false;
     const HorizonWalk best =
-        PlanStep(o, t, levels, fps, c.state, first ? &roots : nullptr, planned,
-                 hs, &cut);
+        PlanStep(o, t, first ? first_levels : levels, fps, c.state,
+                 first ? &roots : nullptr, planned, hs, &cut);
     ++result.horizons;
     result.expansions = hs.expansions();
     result.time_guard |= cut && hs.time_guard();

@@ -41,6 +41,8 @@ namespace motiongraph {
 struct SearchOptions {
   // n = round(horizon_s · fps) frames per branch and bound.
   double horizon_s = search_parameters::kHorizon.default_value;
+  // The first step's horizon: min(first_horizon_s, horizon_s).
+  double first_horizon_s = search_parameters::kFirstHorizon.default_value;
   // m: share of each horizon's best walk to commit.
   double keep_ratio = search_parameters::kKeepRatio.default_value;
   // Halting: root this close to the path's end ...

@@ -44,12 +44,31 @@ namespace search_parameters {
 
 // n: each branch and bound looks this far ahead. Below 0.1 s a horizon holds
 // a few frames and cannot see a turn coming; above 10 s the search is
-// exponential in practice.
+// exponential in practice. 2.5 s: over the hard-path suite on four graphs it
+// follows better than 2 s (walkable worst 15.2 -> 5.5 cm on the default
+// build, largest deviation 1.71 -> 0.33 m) at 1.3-2.9x the search CPU; 3 s
+// runs into the CPU guard on a quarter of the paths (README, "The default
+// build and the default search").
 inline constexpr NumericParameter kHorizon{
     "horizon_s", "--horizon",
-    "s",         2.0,
+    "s",         2.5,
     0.1,         10.0,
     false,       "Search horizon n: how far ahead each branch and bound looks"};
+
+// The first step's horizon (at most kHorizon's value): the first chunk waits
+// for it, and it starts every clip at the path's start, so it costs most of a
+// search. 2 s keeps the first chunk where it was with a 2 s horizon (suite
+// median about 50 ms here) while later steps look further.
+inline constexpr NumericParameter kFirstHorizon{
+    "first_horizon_s",
+    "--first-horizon",
+    "s",
+    2.0,
+    0.1,
+    10.0,
+    false,
+    "Horizon of the first step only, which the first chunk waits for (at most "
+    "the horizon)"};
 
 // m: the share of each horizon's best walk committed before searching again.
 inline constexpr NumericParameter kKeepRatio{

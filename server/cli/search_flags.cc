@@ -35,6 +35,7 @@ void AddParameter(CLI::App* cmd, const NumericParameter& param, double& value) {
 void AddSearchFlags(CLI::App* cmd, SearchOptions& o, SynthesisOptions& so) {
   namespace sp = search_parameters;
   AddParameter(cmd, sp::kHorizon, o.horizon_s);
+  AddParameter(cmd, sp::kFirstHorizon, o.first_horizon_s);
   AddParameter(cmd, sp::kKeepRatio, o.keep_ratio);
   AddParameter(cmd, sp::kHaltRadius, o.halt_radius_m);
   AddParameter(cmd, sp::kHaltMinFraction, o.halt_min_fraction);

@@ -45,6 +45,7 @@ struct SweepArgs {
   // (seconds).
   double cost_to_go_s = search_parameters::kCostToGo.default_value;
   double horizon_s = search_parameters::kHorizon.default_value;
+  double first_horizon_s = search_parameters::kFirstHorizon.default_value;
   // The suite on this graph file instead of one built here (any data).
   std::string graph_file;
 };
@@ -56,6 +57,15 @@ GraphBuildOptions SeedBuild() {
   b.keep_fraction = 0.6;
   b.window_s = 1.0 / 3.0;
   return b;
+}
+
+// The seed report's search: a 2 s horizon on every step (ours looks further
+// after the first step).
+SearchOptions SeedSearch() {
+  SearchOptions s;
+  s.horizon_s = 2.0;
+  s.first_horizon_s = 2.0;
+  return s;
 }
 
 absl::Status WriteOutputs(const std::string& dir, const std::string& name,
@@ -99,11 +109,14 @@ int RunSuite(const SweepArgs& a) {
   SearchOptions search;
   search.cost_to_go_s = a.cost_to_go_s;
   search.horizon_s = a.horizon_s;
+  search.first_horizon_s = a.first_horizon_s;
   std::string changed;
   if (a.cost_to_go_s != search_parameters::kCostToGo.default_value)
     absl::StrAppendFormat(&changed, " cost-to-go %.2g s", a.cost_to_go_s);
   if (a.horizon_s != search_parameters::kHorizon.default_value)
     absl::StrAppendFormat(&changed, " horizon %.2g s", a.horizon_s);
+  if (a.first_horizon_s != search_parameters::kFirstHorizon.default_value)
+    absl::StrAppendFormat(&changed, " first horizon %.2g s", a.first_horizon_s);
   const std::string settings =
       absl::StrCat(a.graph_file.empty() ? "default build, " : "",
                    changed.empty() ? std::string("default search")
@@ -209,7 +222,7 @@ int RunSweep(SweepArgs a) {
       GraphBuildOptions b = SeedBuild();
       b.keep_fraction = f;
       rows.push_back(run("3", "walking", walks, "circle", circle, "threshold",
-                         absl::StrFormat("%.0f%%", 100 * f), b, {}));
+                         absl::StrFormat("%.0f%%", 100 * f), b, SeedSearch()));
     }
     md += Markdown("Table 3 — threshold (share of local minima accepted)",
                    "Threshold", rows);
@@ -221,16 +234,17 @@ int RunSweep(SweepArgs a) {
           std::pair{"2/3 s", 2.0 / 3}}) {
       GraphBuildOptions b = SeedBuild();
       b.window_s = w;
-      rows.push_back(
-          run("4", "walking", walks, "circle", circle, "window", label, b, {}));
+      rows.push_back(run("4", "walking", walks, "circle", circle, "window",
+                         label, b, SeedSearch()));
     }
     md += Markdown("Table 4 — transition window", "Window", rows);
   }
   if (want("5")) {
     std::vector<Row> rows;
     for (double h : {1.0, 1.5, 2.0, 3.0, 4.0}) {
-      SearchOptions s;
+      SearchOptions s = SeedSearch();
       s.horizon_s = h;
+      s.first_horizon_s = h;
       rows.push_back(run("5", "walking", walks, "circle", circle, "horizon",
                          absl::StrFormat("%.1f s", h), SeedBuild(), s));
     }
@@ -239,7 +253,7 @@ int RunSweep(SweepArgs a) {
   if (want("6")) {
     std::vector<Row> rows;
     for (double k : {0.2, 0.4, 0.5, 0.6, 0.8, 1.0}) {
-      SearchOptions s;
+      SearchOptions s = SeedSearch();
       s.keep_ratio = k;
       rows.push_back(run("6", "walking", walks, "circle", circle, "keep",
                          absl::StrFormat("%.0f%%", 100 * k), SeedBuild(), s));
@@ -254,9 +268,10 @@ int RunSweep(SweepArgs a) {
       GraphBuildOptions b = SeedBuild();
       b.stride =
           std::max(1, static_cast<int>(std::lround(a.fps / 120.0 / share)));
-      rows.push_back(run(
-          "7", "walking", walks, "circle", circle, "resolution",
-          absl::StrFormat("%.0f%% (stride %d)", 100 * share, b.stride), b, {}));
+      rows.push_back(
+          run("7", "walking", walks, "circle", circle, "resolution",
+              absl::StrFormat("%.0f%% (stride %d)", 100 * share, b.stride), b,
+              SeedSearch()));
     }
     md += Markdown("Table 7 — distance-map resolution", "Resolution", rows);
   }
@@ -342,6 +357,11 @@ void RegisterSweep(CLI::App& app, Runner& run) {
                   "The suite's search with this horizon (s)")
       ->check(CLI::Range(search_parameters::kHorizon.min,
                          search_parameters::kHorizon.max))
+      ->capture_default_str();
+  cmd->add_option("--first-horizon", args->first_horizon_s,
+                  "The suite's search with this first-step horizon (s)")
+      ->check(CLI::Range(search_parameters::kFirstHorizon.min,
+                         search_parameters::kFirstHorizon.max))
       ->capture_default_str();
   cmd->add_option("--graph", args->graph_file,
                   "Run the suite on this graph file (e.g. from `motiongraph "

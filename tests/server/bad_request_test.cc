@@ -90,6 +90,18 @@ std::vector<BadSynthesis> BadSyntheses() {
   }
   {
     auto r = LineRequest(5);
+    r.mutable_search()->set_first_horizon_s(kNaN);
+    add("NaN first horizon", r, C::INVALID_ARGUMENT,
+        "search.first_horizon_s nan");
+  }
+  {
+    auto r = LineRequest(5);
+    r.mutable_search()->set_first_horizon_s(20);
+    add("first horizon out of range", r, C::INVALID_ARGUMENT,
+        "search.first_horizon_s 20 s is not in [0.1, 10] s");
+  }
+  {
+    auto r = LineRequest(5);
     r.mutable_search()->set_horizon_s(5);
     add("horizon over the limit", r, C::RESOURCE_EXHAUSTED,
         "search.horizon_s 5 s exceeds this server's limit of 3 s "

@@ -47,7 +47,8 @@ class RequestValidationTest : public ::testing::Test {
 TEST_F(RequestValidationTest, AcceptsAndFillsDefaults) {
   ASSERT_OK_AND_ASSIGN(SynthesisPlan p,
                        PlanSynthesis(Line(10), *graph_, limits_));
-  EXPECT_EQ(p.search.horizon_s, 2.0);
+  EXPECT_EQ(p.search.horizon_s, 2.5);
+  EXPECT_EQ(p.search.first_horizon_s, 2.0);
   EXPECT_EQ(p.search.keep_ratio, 0.5);
   EXPECT_EQ(p.path.spacing_m(), 0.01);
   // The search cap is the server's when the path's own is larger.

@@ -144,6 +144,45 @@ TEST(PathSearchTest, LowerBoundPrunesWithoutChangingTheWalk) {
   EXPECT_LT(with_bound, without / 2);
 }
 
+// first_horizon_s bounds only the first step: with the same first horizon the
+// first chunk is the same walk found with the same expansions whatever the
+// horizon; a deeper first step costs more and the later steps differ.
+TEST(PathSearchTest, FirstHorizonBoundsOnlyTheFirstStep) {
+  int compared = 0, later_differ = 0;
+  ForEachRandomCase(31, 2, [&](const RandomCase& c) {
+    auto run = [&](double horizon_s, double first_s, SearchChunk* first) {
+      SearchOptions o;
+      o.horizon_s = horizon_s;
+      o.first_horizon_s = first_s;
+      o.max_motion_s = 6;
+      bool seen = false;
+      auto r = SearchPath(c.graph, c.tracks, c.path, o,
+                          [&](const SearchChunk& chunk) {
+                            if (!seen) *first = chunk;
+                            seen = true;
+                            return true;
+                          });
+      EXPECT_TRUE(r.ok()) << r.status();
+      return *r;
+    };
+    SearchChunk short_first, deep_first, same;
+    const SearchResult a = run(1.2, 0.8, &short_first);
+    const SearchResult b = run(0.8, 0.8, &same);
+    const SearchResult d = run(1.2, 1.2, &deep_first);
+    EXPECT_EQ(a.first_chunk_expansions, b.first_chunk_expansions)
+        << "seed " << c.seed;
+    ASSERT_EQ(short_first.edges.size(), same.edges.size()) << "seed " << c.seed;
+    for (std::size_t i = 0; i < same.edges.size(); ++i)
+      EXPECT_EQ(short_first.edges[i].edge, same.edges[i].edge);
+    EXPECT_GE(d.first_chunk_expansions, a.first_chunk_expansions)
+        << "seed " << c.seed;
+    later_differ += !SameEdges(a.walk, b.walk);
+    ++compared;
+  });
+  EXPECT_GE(compared, 10);
+  EXPECT_GT(later_differ, 0);  // the later steps did use the longer horizon
+}
+
 // The cost-to-go changes which walk is best: over one horizon, the walk found
 // with it has the lower augmented objective (error plus the last deviation
 // counted cost_to_go_s · fps more times), the walk found without it the lower
