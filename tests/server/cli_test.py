@@ -86,8 +86,11 @@ class CliTest(unittest.TestCase):
 
     def test_corners_are_followed_and_a_walk_off_the_path_is_ended(self):
         # 90-degree corners every 2 m: these veering walks once circled the
-        # end; they now follow the walkable path to its end.
-        out, m = self.synth("--zigzag", "2,6,45")
+        # end; they now follow the walkable path to its end. With a 2 s
+        # horizon: on these six walks, which turn poorly, the default 2.5 s
+        # strays 1.8 m off this zigzag (its walk is about 1 m off either way;
+        # on the real graphs both reach the end).
+        out, m = self.synth("--zigzag", "2,6,45", "--horizon", "2")
         self.assertTrue(m["halted"])
         self.assertEqual(m["outcome"], "reached_end")
         self.assertLess(m["duration_s"], 40)

@@ -180,10 +180,12 @@ EdgeTracks* DefaultBuildGraphTest::tracks_ = nullptr;
 // finished. The expansion guard (deterministic, unlike the CPU one) stands
 // for a slow CPU: with a 3 s horizon and 100,000 expansions per step, the
 // single-depth search walked 41 cm (circle) and 51 cm (figure-eight) RMS off;
-// deepening keeps them at 1.5 and 2.0 cm, as uncut.
+// deepening kept them at 1.5 and 2.0 cm, as uncut (1.3 and 3.0 cm with the
+// tighter lower bound, which prunes differently before the guard).
 TEST_F(DefaultBuildGraphTest, ASearchCutShortByItsGuardStillFollows) {
   SearchOptions o;
   o.horizon_s = 3;
+  o.first_horizon_s = 3;  // every step at 3 s, the first too
   o.max_expansions_per_horizon = 100000;
   o.max_cpu_s_per_horizon = 1000;
   for (const auto& [name, points] :
