@@ -233,6 +233,20 @@ std::vector<int> DeepeningLevels(int n, double fps) {
   return levels;
 }
 
+// The first step's levels: the shallowest and the full one of DeepeningLevels.
+// The first step starts every clip at the path's start, so each level costs
+// much of what the full one does, and the levels in between prime the full one
+// little: without them the first chunk's median over the hard-path suite is
+// 12-15% lower (both default graphs, in one process, alternating) with the
+// same walks where no guard fired. A first step cut by its guard still falls
+// back to an exact plan, the shallowest one (the guard test, every step at 3
+// s: 1.5 / 1.5 cm on the circle / figure-eight, 1.3 / 3.0 cm with every level).
+std::vector<int> FirstStepLevels(int n, double fps) {
+  std::vector<int> levels = DeepeningLevels(n, fps);
+  if (levels.size() > 2) levels = {levels.front(), levels.back()};
+  return levels;
+}
+
 // One step of the incremental search: the best walk of n frames from `state`,
 // by iterative deepening. Exact searches of growing horizons
 // (DeepeningLevels), each primed with the best walk of the one before (the
@@ -526,7 +540,7 @@ absl::StatusOr<SearchResult> SearchPath(
   const int n_first = std::min(
       n, std::max(1, static_cast<int>(std::lround(o.first_horizon_s * fps))));
   const std::vector<int> first_levels =
-      o.exhaustive ? std::vector<int>{n_first} : DeepeningLevels(n_first, fps);
+      o.exhaustive ? std::vector<int>{n_first} : FirstStepLevels(n_first, fps);
   c.state = StartState(p, t);
   std::vector<int> planned;  // edges the last horizon planned after its commit
   SearchResult& result = c.result;
