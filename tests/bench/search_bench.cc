@@ -86,7 +86,10 @@ void BM_Follow(benchmark::State& state) {
   const Loaded& g = Graph(static_cast<int>(state.range(0)));
   const Path path =
       *Path::FromPolyline(PathFor(static_cast<int>(state.range(1))), 0.01);
+  // The seed's base search: a 2 s horizon on every step.
   SearchOptions o;
+  o.horizon_s = 2.0;
+  o.first_horizon_s = 2.0;
   if (state.range(0) % 2 == 1) o.labels = {"walk"};
   o.cost_to_go_s = state.range(2) / 10.0;
   double cpu = 0, motion = 0, rms = 0;
