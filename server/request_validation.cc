@@ -116,7 +116,12 @@ absl::Status CheckSearch(const motiongraph::v1::SearchParameters& p,
   auto check = [](const NumericParameter& param, double v) {
     return param.Check(v, StrCat("search.", param.name));
   };
-  o->horizon_s = ValueOrDefault(p.horizon_s(), sp::kHorizon);
+  // Unset: the default, or this server's limit when that is lower (a server
+  // started with --max-horizon-s below the default still serves requests that
+  // leave the horizon to it).
+  o->horizon_s = p.horizon_s() == 0 ? std::min(sp::kHorizon.default_value,
+                                               limits.max_horizon_s)
+                                    : p.horizon_s();
   MG_RETURN_IF_ERROR(check(sp::kHorizon, o->horizon_s));
   if (o->horizon_s > limits.max_horizon_s) {
     return ResourceExhaustedError(StrCat(

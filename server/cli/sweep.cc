@@ -163,7 +163,8 @@ int RunSweep(SweepArgs a) {
       "configuration (the seed's "
       "Table 2): best 60%% of local minima, window 1/3 s, horizon 2 s, keep "
       "50%%, full "
-      "resolution unless the table varies it. Circle radius 1.41 m (the seed's "
+      "resolution unless the table varies it (Tables 3-7). Tables 1 and 8 use "
+      "our default build and search. Circle radius 1.41 m (the seed's "
       "25 units).\n\n",
       a.fps, a.fps);
   const auto circle = CirclePath(1.41);

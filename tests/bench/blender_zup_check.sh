@@ -25,8 +25,9 @@ echo "without --up-axis z:"
 for g in y z; do
   for p in "--circle 1.41" "--line 14.1" "--figure-eight 1.5"; do
     # shellcheck disable=SC2086
-    rms=$("$mg" synth --graph "$work/$g.mgraph" $p --out "$work/o.bvh" |
-      grep -o 'RMS deviation [0-9.]* m')
-    echo "$g-up files, $p: $rms"
+    out=$("$mg" synth --graph "$work/$g.mgraph" $p --out "$work/o.bvh") &&
+      code=0 || code=$?
+    rms=$(grep -o 'RMS deviation [0-9.]* m' <<<"$out" || echo "no RMS")
+    echo "$g-up files, $p: $rms (synth exit code $code)"
   done
 done

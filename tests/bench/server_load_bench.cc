@@ -190,8 +190,7 @@ int Main(int argc, char** argv) {
   // Cancel latency.
   std::vector<double> observed;
   for (int i = 0; i < 20; ++i) {
-    v1::SynthesizeRequest slow = LineRequest(100, "walk-run");
-    slow.mutable_search()->set_horizon_s(3);
+    const v1::SynthesizeRequest slow = SlowSearchRequest("walk-run");
     Clock::time_point at;
     (void)Synthesize(*stub, slow, std::chrono::seconds(60),
                      [&](grpc::ClientContext&, const StreamResult& r) {

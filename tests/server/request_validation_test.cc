@@ -55,6 +55,20 @@ TEST_F(RequestValidationTest, AcceptsAndFillsDefaults) {
   EXPECT_DOUBLE_EQ(p.search.max_motion_s, 30.0);
 }
 
+// A server whose --max-horizon-s is below the default horizon serves a request
+// that leaves the horizon unset at its limit, and still refuses one that asks
+// for more.
+TEST_F(RequestValidationTest, UnsetHorizonFitsALowerServerLimit) {
+  limits_.max_horizon_s = 1.5;
+  ASSERT_OK_AND_ASSIGN(SynthesisPlan p,
+                       PlanSynthesis(Line(10), *graph_, limits_));
+  EXPECT_EQ(p.search.horizon_s, 1.5);
+  v1::SynthesizeRequest r = Line(10);
+  r.mutable_search()->set_horizon_s(2);
+  EXPECT_STATUS(PlanSynthesis(r, *graph_, limits_),
+                StatusCode::kResourceExhausted, "--max-horizon-s");
+}
+
 TEST_F(RequestValidationTest, MotionOptionsDefaultToCleanupAndLinear) {
   ASSERT_OK_AND_ASSIGN(SynthesisPlan p,
                        PlanSynthesis(Line(10), *graph_, limits_));

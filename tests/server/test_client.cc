@@ -146,8 +146,8 @@ v1::SynthesizeRequest LineRequest(double length_m, const std::string& graph) {
   return FromPoints(LinePath(length_m), graph);
 }
 
-v1::SynthesizeRequest SlowSearchRequest() {
-  v1::SynthesizeRequest r = ZigzagRequest(2.0, 50, std::numbers::pi / 2);
+v1::SynthesizeRequest SlowSearchRequest(const std::string& graph) {
+  v1::SynthesizeRequest r = ZigzagRequest(2.0, 50, std::numbers::pi / 2, graph);
   r.mutable_search()->set_horizon_s(4);
   return r;
 }

@@ -76,13 +76,14 @@ v1::SynthesizeRequest CircleRequest(double radius_m,
                                     const std::string& graph = "test");
 v1::SynthesizeRequest ZigzagRequest(double leg_m, int legs, double angle_rad,
                                     const std::string& graph = "test");
-// A search that runs for seconds on the test graph, for tests that stop one
-// midway: a 100 m zigzag of 2 m legs at the largest horizon the server
-// allows (4 s), whose steps each run into the search's CPU guard (0.5 s), so
-// it stays slow on a faster machine or search (3.8 s of CPU per 30 s of
-// motion here). A 100 m line with a 3 s horizon took 4.5 s before the
-// search's tighter bound and 0.1 s after, too short for a 0.6 s deadline.
-v1::SynthesizeRequest SlowSearchRequest();
+// A search that runs for seconds, for tests and benchmarks that stop one
+// midway: a 100 m zigzag of 2 m legs at the largest horizon the server allows
+// by default (4 s), whose steps after the first (2 s, first_horizon_s) are
+// hard enough to run into the search's CPU guard on the test graph, so it
+// stays slow on a faster machine or search (3.8 s of CPU per 30 s of motion
+// here). A 100 m line with a 3 s horizon took 4.5 s before the search's
+// tighter bound and 0.1 s after, too short for a 0.6 s deadline.
+v1::SynthesizeRequest SlowSearchRequest(const std::string& graph = "test");
 
 v1::GetServerStatsResponse Stats(Stub& stub, const std::string& token = "");
 std::int64_t CountOf(const v1::GetServerStatsResponse& stats,

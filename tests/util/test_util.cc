@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
+#include <string>
 
 #ifndef MOTIONGRAPH_TEST_DATA_DIR
 #error "MOTIONGRAPH_TEST_DATA_DIR must point at tests/data"
@@ -26,13 +27,15 @@ pid_t run_dir_owner = 0;
 
 // At exit, removes the process's temporary files (a full test run makes
 // about 1,500 processes and left ~50 GB in /tmp before), unless a test failed
-// or MOTIONGRAPH_KEEP_TEST_FILES is set: then they stay for a look, and the
+// or MOTIONGRAPH_KEEP_TEST_FILES is set (to anything but 0): then they stay
+// for a look, and the
 // directory is named. A forked child that exits does not touch them.
 void RemoveRunDir() {
   if (run_dir.empty() || ::getpid() != run_dir_owner) return;
   const char* keep = std::getenv("MOTIONGRAPH_KEEP_TEST_FILES");
   const ::testing::UnitTest* unit = ::testing::UnitTest::GetInstance();
-  if ((keep != nullptr && keep[0] != '\0') || unit->Failed()) {
+  if ((keep != nullptr && keep[0] != '\0' && std::string(keep) != "0") ||
+      unit->Failed()) {
     std::fprintf(stderr, "test files kept in %s\n", run_dir.c_str());
     return;
   }

@@ -180,8 +180,8 @@ EdgeTracks* DefaultBuildGraphTest::tracks_ = nullptr;
 // finished. The expansion guard (deterministic, unlike the CPU one) stands
 // for a slow CPU: with a 3 s horizon and 100,000 expansions per step, the
 // single-depth search walked 41 cm (circle) and 51 cm (figure-eight) RMS off;
-// deepening kept them at 1.5 and 2.0 cm, as uncut (1.3 and 3.0 cm with the
-// tighter lower bound, which prunes differently before the guard).
+// deepening kept them at 1.5 and 2.0 cm, as uncut (1.5 and 1.5 cm with the
+// tighter lower bound and the first step's two levels).
 TEST_F(DefaultBuildGraphTest, ASearchCutShortByItsGuardStillFollows) {
   SearchOptions o;
   o.horizon_s = 3;
