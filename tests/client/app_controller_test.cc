@@ -194,6 +194,7 @@ TEST_F(AppControllerTest, GenerateNeedsAConnectionAndAPath) {
 TEST_F(AppControllerTest, GenerateSendsThePathAndParameters) {
   ConnectOk();
   state_.synthesis.horizon_s = 1.5f;
+  state_.synthesis.first_horizon_s = 1.25f;
   state_.synthesis.keep_ratio = 0.25f;
   const std::uint64_t id = GenerateCircle();
   ASSERT_NE(id, 0u);
@@ -202,6 +203,7 @@ TEST_F(AppControllerTest, GenerateSendsThePathAndParameters) {
   EXPECT_EQ(r.path_size(),
             static_cast<int>(state_.path.editor.points().size()));
   EXPECT_FLOAT_EQ(r.search().horizon_s(), 1.5f);
+  EXPECT_FLOAT_EQ(r.search().first_horizon_s(), 1.25f);
   EXPECT_FLOAT_EQ(r.search().keep_ratio(), 0.25f);
   EXPECT_TRUE(r.has_cleanup() && r.cleanup());
   EXPECT_EQ(r.transition_blend(), v1::TRANSITION_BLEND_LINEAR);
