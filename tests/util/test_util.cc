@@ -28,8 +28,8 @@ pid_t run_dir_owner = 0;
 // At exit, removes the process's temporary files (a full test run makes
 // about 1,500 processes and left ~50 GB in /tmp before), unless a test failed
 // or MOTIONGRAPH_KEEP_TEST_FILES is set (to anything but 0): then they stay
-// for a look, and the
-// directory is named. A forked child that exits does not touch them.
+// for a look, and the directory is named. A forked child that exits does not
+// touch them.
 void RemoveRunDir() {
   if (run_dir.empty() || ::getpid() != run_dir_owner) return;
   const char* keep = std::getenv("MOTIONGRAPH_KEEP_TEST_FILES");
