@@ -27,9 +27,10 @@ x-server: &server
   command:
     - --listen=0.0.0.0:50051
     - --graphs=/srv/motiongraph/graphs
-    # walk-run from /data/mocap when it is not among the graph files (a failed build is logged
-    # and the other graphs are served).
-    - --build=default
+    # walk-run from /data/mocap when it is not among the graph files and the mocap is mounted
+    # (without mocap it is skipped and logged; a failed build is logged and the other graphs
+    # are served).
+    - --build=default-if-data
     - --cache-dir=/var/cache/motiongraph
     - --drain-timeout-s=20
     # Long-lived client connections to one replica are closed (GOAWAY) after 5 minutes, so

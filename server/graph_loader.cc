@@ -292,6 +292,19 @@ absl::Status LoadBuiltGraph(const GraphLoadOptions& o,
                         registry.Find(spec.name)->origin, "), not built"));
     return absl::OkStatus();
   }
+  if (spec.only_with_data) {
+    const fs::path dir = spec.subdir.empty()
+                             ? fs::path(o.data_dir)
+                             : fs::path(o.data_dir) / spec.subdir;
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) {
+      Log(o, absl::StrCat("graph ", spec.name, ": not built: no mocap at ",
+                          dir.string(),
+                          " (--build=default-if-data builds it only when its "
+                          "data is there)"));
+      return absl::OkStatus();
+    }
+  }
   std::string origin;
   bool built_now = false;
   absl::StatusOr<MotionGraph> g =

@@ -31,6 +31,11 @@ struct GraphBuildSpec {
   std::string subdir;     // Relative to the data directory; "" = itself.
   std::string clip_glob;  // "" = every clip.
   double fps = 30;        // Resampling rate, Hz.
+  // Built only when its mocap directory (data directory / subdir) exists;
+  // otherwise skipped with a log line, not recorded as a failed graph
+  // (--build=default-if-data: an image's default, whose own graphs may need
+  // no CMU data).
+  bool only_with_data = false;
 };
 
 // "NAME=SUBDIR:GLOB@FPS"; "SUBDIR:" and "@FPS" are optional (defaults: the

@@ -45,7 +45,9 @@ int main(int argc, char** argv) {
   app.add_option("--build", builds,
                  "Graph to build when missing from --graphs: "
                  "NAME=SUBDIR:GLOB@FPS (repeatable; 'default' for the one "
-                 "below; 'none' for no build). Default without --graphs: " +
+                 "below; 'default-if-data' for it only when its mocap is "
+                 "there, else skipped without a failure; 'none' for no "
+                 "build). Default without --graphs: " +
                      mgs::FormatGraphBuildSpec(mgs::DefaultGraphBuildSpec()));
   app.add_option("--threshold", o.threshold,
                  "Transition threshold for --build graphs: auto (chosen from "
@@ -159,6 +161,12 @@ int main(int argc, char** argv) {
       if (text == "none") continue;
       if (text == "default") {
         o.builds.push_back(mgs::DefaultGraphBuildSpec());
+        continue;
+      }
+      if (text == "default-if-data") {
+        mgs::GraphBuildSpec spec = mgs::DefaultGraphBuildSpec();
+        spec.only_with_data = true;
+        o.builds.push_back(spec);
         continue;
       }
       absl::StatusOr<mgs::GraphBuildSpec> spec = mgs::ParseGraphBuildSpec(text);

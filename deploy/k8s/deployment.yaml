@@ -64,9 +64,10 @@ spec:
           args:
             - --listen=0.0.0.0:50051
             - --graphs=/srv/motiongraph/graphs
-            # walk-run from mocap when the graph files lack it (a failed build is logged and
-            # the other graphs are served).
-            - --build=default
+            # walk-run from mocap when the graph files lack it and the mocap is mounted
+            # (without mocap it is skipped and logged; a failed build is logged and the other
+            # graphs are served).
+            - --build=default-if-data
             - --cache-dir=/var/cache/motiongraph
             - --max-streams=$(MG_MAX_STREAMS)
             - --worker-threads=$(MG_WORKER_THREADS)

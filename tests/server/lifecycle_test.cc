@@ -257,6 +257,45 @@ TEST_F(LifecycleTest, GraphsDirAloneServesItsFilesWithoutMocap) {
   EXPECT_THAT(log, ::testing::HasSubstr("FAILED to load: broken"));
   EXPECT_THAT(log, ::testing::Not(::testing::HasSubstr("walk-run")));
 
+  // --build=default-if-data (the image's default): without mocap the default
+  // graph is skipped with a reason, not listed as failed; with mocap it is
+  // built (or read from the cache) as --build=default would.
+  {
+    auto own = ServerProcess::Start(
+        {"--graphs", graphs.path(), "--build=default-if-data"}, true, no_mocap);
+    ASSERT_TRUE(own.ok()) << own.status();
+    auto own_stub = MakeStub(MakeChannel((*own)->address()));
+    auto own_context = MakeContext();
+    v1::ListGraphsResponse own_list;
+    ASSERT_TRUE(own_stub->ListGraphs(own_context.get(), {}, &own_list).ok());
+    ASSERT_EQ(own_list.graphs_size(), 1);
+    EXPECT_EQ(own_list.graphs(0).name(), "mine");
+    ASSERT_EQ(own_list.failed_graphs_size(), 1);
+    EXPECT_EQ(own_list.failed_graphs(0).name(), "broken");
+    (*own)->Signal(SIGTERM);
+    EXPECT_EQ((*own)->WaitExit(std::chrono::seconds(20)).value_or(-1), 0);
+    EXPECT_THAT((*own)->Log(),
+                ::testing::HasSubstr("graph walk-run: not built: no mocap at "
+                                     "/nonexistent/16"));
+  }
+  {
+    auto with_data = ServerProcess::Start(
+        {"--graphs", graphs.path(), "--build=default-if-data", "--data",
+         DataDir(), "--cache-dir",
+         std::string(MG_TEST_BUILD_DIR) + "/graph-cache"},
+        true, {{"HOME", home.path()}, {"XDG_CACHE_HOME", ""}});
+    ASSERT_TRUE(with_data.ok()) << with_data.status();
+    auto data_stub = MakeStub(MakeChannel((*with_data)->address()));
+    auto data_context = MakeContext();
+    v1::ListGraphsResponse data_list;
+    ASSERT_TRUE(data_stub->ListGraphs(data_context.get(), {}, &data_list).ok());
+    EXPECT_EQ(data_list.graphs_size(), 2);
+    (*with_data)->Signal(SIGTERM);
+    EXPECT_EQ((*with_data)->WaitExit(std::chrono::seconds(20)).value_or(-1), 0);
+    EXPECT_THAT((*with_data)->Log(),
+                ::testing::HasSubstr("graph walk-run: ready"));
+  }
+
   // Strict: any failure is fatal.
   auto strict = ServerProcess::Start(
       {"--graphs", graphs.path(), "--require-all-graphs"}, true, no_mocap);
