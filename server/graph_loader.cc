@@ -345,6 +345,17 @@ absl::Status CheckWhatLoaded(const GraphLoadOptions& o,
   }
   if (registry.size() == 0) {
     if (failed.empty()) {
+      // Nothing failed: no graph files, and no build, or only builds skipped
+      // for want of their mocap (--build=default-if-data).
+      for (const GraphBuildSpec& spec : o.builds) {
+        if (spec.only_with_data) {
+          return absl::FailedPreconditionError(absl::StrCat(
+              "no graphs to serve: --graphs holds no .mgraph file and ",
+              spec.name, " was not built: no mocap at ",
+              (fs::path(o.data_dir) / spec.subdir).string(),
+              " (set MOTIONGRAPH_DATA or --data, or mount graph files)"));
+        }
+      }
       return absl::FailedPreconditionError(
           "no graphs to serve: --graphs holds no .mgraph file and no --build "
           "spec was given");

@@ -355,6 +355,15 @@ TEST_F(LifecycleTest, LoadFailuresAndBadFlagsExitNonZero) {
   EXPECT_THAT(missing.status().message(),
               ::testing::HasSubstr("cannot load graphs"));
 
+  // Only a build skipped for want of its mocap: nothing to serve, said why.
+  auto skipped = ServerProcess::Start(
+      {"--data", "/nonexistent", "--build=default-if-data"});
+  ASSERT_FALSE(skipped.ok());
+  EXPECT_THAT(skipped.status().message(), ::testing::HasSubstr("code 1"));
+  EXPECT_THAT(skipped.status().message(),
+              ::testing::HasSubstr("walk-run was not built: no mocap at "
+                                   "/nonexistent/16"));
+
   auto bad_flag = ServerProcess::Start({"--max-streams", "0"});
   ASSERT_FALSE(bad_flag.ok());
   EXPECT_THAT(bad_flag.status().message(), ::testing::HasSubstr("code 2"));
