@@ -147,8 +147,14 @@ void DrawSynthesisPanel(AppState& state) {
   HelpMarker(
       "Keep the walk to clips of one kind (the graph's labels), or use any.");
   namespace sp = search_parameters;
-  auto slider = [](const char* label, float* value, const NumericParameter& p,
-                   const char* format, ImGuiSliderFlags flags = 0) {
+  // The sliders leave room for the longest label and its help marker, which
+  // the default item width clipped at the panel's edge.
+  const float label_width = ImGui::CalcTextSize("First horizon (?)").x +
+                            2.0f * ImGui::GetStyle().ItemInnerSpacing.x;
+  auto slider = [label_width](const char* label, float* value,
+                              const NumericParameter& p, const char* format,
+                              ImGuiSliderFlags flags = 0) {
+    ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x - label_width);
     ImGui::SliderFloat(label, value, static_cast<float>(p.min),
                        static_cast<float>(p.max), format, flags);
   };
