@@ -207,23 +207,32 @@ double HorizonSearch::TerminalCost(double d2) const {
 // its path point is P(a + m). So its deviation is at least
 // f(m) = |P(a + m) − x| − m, and f never increases with m (P is parametrised
 // by arc length, so |P(a + m) − x| grows by at most 1 per unit of m): the
-// deviation k frames on is at least f(M_k). The weaker d − 2·M_k (d: the
-// last frame's deviation) follows from it; f keeps a root that lags behind
-// its path point or stands beside the path far above it (on a straight path
-// a lag of e stays e: the path point moves on as fast as the root can). Frames
-// are taken in blocks of bound_block_frames_, each charged the bound at its
-// last frame (the bound only decreases), so the path is looked up once per
-// block. Frames after the first possible halt do not count, nor does the
-// terminal cost when a halt is possible in the horizon. Stops early once the
-// sum reaches `need` (a partial sum is still a lower bound).
+// deviation k frames on is at least f(M_k). The old, weaker d − 2·M_k (d: the
+// last frame's deviation) follows from it, so it is not taken too; f keeps a
+// root that lags behind its path point or stands beside the path far above it
+// (on a straight path a lag of e stays e: the path point moves on as fast as
+// the root can). Frames are taken in blocks of bound_block_frames_, each
+// charged the bound at its last frame (the bound only decreases), so the path
+// is looked up once per block. Frames after the first possible halt do not
+// count, nor does the terminal cost when a halt is possible in the horizon.
+// Stops early once the sum reaches `need` (a partial sum is still a lower
+// bound).
 double HorizonSearch::LowerBoundToCome(const Child& c, const State& next,
                                        double need) const {
   if (!lower_bound_ || c.complete) return 0.0;
   // Float tracks: a millimetre of slack per frame keeps the bound admissible.
   constexpr double kSlackM = 1e-3;
+  const int left = run_n_ - next.frames;
+  // The bound never exceeds the last deviation d: when even d at every frame
+  // could not cut the child, it is not computed (0 is a bound too). Likewise
+  // below, block by block. A child that the full bound would cut now is always
+  // cut; only the value kept for later checks against a better incumbent is
+  // weaker, which costs almost nothing (expansions +0.2% on the hard-path
+  // suite) and saves most of the path lookups in a first horizon, where the
+  // bound rarely cuts (its first chunk: +10% CPU with full sums, none now).
+  if (left * c.last_d2 + TerminalCost(c.last_d2) < need) return 0.0;
   const double g = next.arc - c.last_arc;
   const double to_end = glm::length(c.last_xz - end_);
-  const int left = run_n_ - next.frames;
   // BestProgress(k, next.node), read straight from the node's row while the
   // exact table lasts.
   const bool exact = req_.core_only && next.node >= 0;
@@ -241,22 +250,12 @@ double HorizonSearch::LowerBoundToCome(const Child& c, const State& next,
     return c.last_arc + moved >= halt_arc_ &&
            to_end - moved <= o_.halt_radius_m;
   };
-  // The bound never exceeds the last deviation d: when even d at every frame
-  // could not cut the child, it is not computed (0 is a bound too). Likewise
-  // below, block by block. A child that the full bound would cut now is always
-  // cut; only the value kept for later checks against a better incumbent is
-  // weaker, which costs almost nothing (expansions +0.2% on the hard-path
-  // suite) and saves most of the path lookups in a first horizon, where the
-  // bound rarely cuts (its first chunk: +10% CPU with full sums, none now).
-  if (left * c.last_d2 + TerminalCost(c.last_d2) < need) return 0.0;
-  const double d = std::sqrt(c.last_d2);
   double sum = 0, last = 0;
   for (int k0 = 1; k0 <= left; k0 += bound_block_frames_) {
     const int k1 = std::min(left, k0 + bound_block_frames_ - 1);
     const double moved = moved_after(k1);
     const double lb =
-        std::max(glm::length(p_.At(c.last_arc + moved) - c.last_xz) - moved,
-                 d - 2 * moved);
+        glm::length(p_.At(c.last_arc + moved) - c.last_xz) - moved;
     if (lb <= 0) return sum;  // no later frame adds anything either
     // Every frame from k0 on is below lb: when even that could not cut the
     // child, the rest is not computed (the partial sum is a bound too).
