@@ -24,6 +24,22 @@ int CountCacheFiles(const std::string& dir, const std::string& name) {
   return n;
 }
 
+// The server's ListGraphs answer (ok asserted by the caller's EXPECT).
+v1::ListGraphsResponse ListGraphsOf(ServerProcess& server) {
+  auto stub = MakeStub(MakeChannel(server.address()));
+  auto context = MakeContext();
+  v1::ListGraphsResponse list;
+  EXPECT_TRUE(stub->ListGraphs(context.get(), {}, &list).ok());
+  return list;
+}
+
+// SIGTERM, a clean exit, then the server's log.
+std::string StopAndLog(ServerProcess& server) {
+  server.Signal(SIGTERM);
+  EXPECT_EQ(server.WaitExit(std::chrono::seconds(20)).value_or(-1), 0);
+  return server.Log();
+}
+
 class LifecycleTest : public ServerTest {};
 
 TEST_F(LifecycleTest, HealthIsNotServingWhileLoadingThenServing) {
@@ -264,17 +280,12 @@ TEST_F(LifecycleTest, GraphsDirAloneServesItsFilesWithoutMocap) {
     auto own = ServerProcess::Start(
         {"--graphs", graphs.path(), "--build=default-if-data"}, true, no_mocap);
     ASSERT_TRUE(own.ok()) << own.status();
-    auto own_stub = MakeStub(MakeChannel((*own)->address()));
-    auto own_context = MakeContext();
-    v1::ListGraphsResponse own_list;
-    ASSERT_TRUE(own_stub->ListGraphs(own_context.get(), {}, &own_list).ok());
+    const v1::ListGraphsResponse own_list = ListGraphsOf(**own);
     ASSERT_EQ(own_list.graphs_size(), 1);
     EXPECT_EQ(own_list.graphs(0).name(), "mine");
     ASSERT_EQ(own_list.failed_graphs_size(), 1);
     EXPECT_EQ(own_list.failed_graphs(0).name(), "broken");
-    (*own)->Signal(SIGTERM);
-    EXPECT_EQ((*own)->WaitExit(std::chrono::seconds(20)).value_or(-1), 0);
-    EXPECT_THAT((*own)->Log(),
+    EXPECT_THAT(StopAndLog(**own),
                 ::testing::HasSubstr("graph walk-run: not built: no mocap at "
                                      "/nonexistent/16"));
   }
@@ -285,14 +296,8 @@ TEST_F(LifecycleTest, GraphsDirAloneServesItsFilesWithoutMocap) {
          std::string(MG_TEST_BUILD_DIR) + "/graph-cache"},
         true, {{"HOME", home.path()}, {"XDG_CACHE_HOME", ""}});
     ASSERT_TRUE(with_data.ok()) << with_data.status();
-    auto data_stub = MakeStub(MakeChannel((*with_data)->address()));
-    auto data_context = MakeContext();
-    v1::ListGraphsResponse data_list;
-    ASSERT_TRUE(data_stub->ListGraphs(data_context.get(), {}, &data_list).ok());
-    EXPECT_EQ(data_list.graphs_size(), 2);
-    (*with_data)->Signal(SIGTERM);
-    EXPECT_EQ((*with_data)->WaitExit(std::chrono::seconds(20)).value_or(-1), 0);
-    EXPECT_THAT((*with_data)->Log(),
+    EXPECT_EQ(ListGraphsOf(**with_data).graphs_size(), 2);
+    EXPECT_THAT(StopAndLog(**with_data),
                 ::testing::HasSubstr("graph walk-run: ready"));
   }
 
