@@ -15,12 +15,6 @@ glm::quat AngleAxis(float angle_rad, const glm::vec3& unit_axis) {
                    s * unit_axis.z);
 }
 
-float AngleBetween(const glm::vec3& a, const glm::vec3& b) {
-  const float la = glm::length(a), lb = glm::length(b);
-  if (la <= 0 || lb <= 0) return 0;
-  return std::acos(std::clamp(glm::dot(a, b) / (la * lb), -1.0f, 1.0f));
-}
-
 }  // namespace
 
 float MaxLegReach(float l1, float l2, float min_bend_rad) {
@@ -45,6 +39,13 @@ glm::quat RotationBetween(const glm::vec3& from, const glm::vec3& to) {
   return glm::normalize(glm::quat(1.0f + d, c.x, c.y, c.z));
 }
 
+float KneeBendRad(const glm::vec3& hip, const glm::vec3& knee,
+                  const glm::vec3& ankle) {
+  const glm::vec3 thigh = knee - hip, shin = ankle - knee;
+  return std::atan2(glm::length(glm::cross(thigh, shin)),
+                    glm::dot(thigh, shin));
+}
+
 TwoBoneIkSolution SolveTwoBoneIk(const glm::vec3& hip, const glm::vec3& knee,
                                  const glm::vec3& ankle,
                                  const glm::vec3& target, float max_reach_m,
@@ -56,28 +57,45 @@ TwoBoneIkSolution SolveTwoBoneIk(const glm::vec3& hip, const glm::vec3& knee,
   const float lo = std::fabs(l1 - l2) + 1e-4f;
   const float hi = std::max(lo, std::min(max_reach_m, l1 + l2 - 1e-5f));
   const float reach = std::clamp(wanted, lo, hi);
-  // 1. Bend the knee about the chain's normal to the wanted reach.
-  glm::vec3 n = glm::cross(ankle - hip, knee - hip);
-  if (glm::length(n) < 1e-6f * std::max(1e-3f, l1 * l2)) {
-    const glm::vec3 u = glm::normalize(ankle - hip);
-    n = bend_hint - glm::dot(bend_hint, u) * u;
-  }
+  // 1. Bend the knee to the wanted reach (law of cosines), in the chain's own
+  // plane, towards the side it bends to; near straight that side is noise (a
+  // CMU knee at its 0° limit has none), so the hint's side takes over.
   glm::vec3 ankle_bent = ankle;
-  if (glm::length(n) > 0 && l1 > 0 && l2 > 0) {
-    n = glm::normalize(n);
-    const float beta0 = AngleBetween(hip - knee, ankle - knee);
-    const float cos1 = (l1 * l1 + l2 * l2 - reach * reach) / (2.0f * l1 * l2);
-    const float beta1 = std::acos(std::clamp(cos1, -1.0f, 1.0f));
-    const float delta = beta1 - beta0;
-    // Opening the knee by `delta` turns the shin one way about n: take the
-    // sign whose reach is right.
-    const glm::quat plus = AngleAxis(delta, n), minus = AngleAxis(-delta, n);
-    const glm::vec3 a_plus = knee + plus * (ankle - knee);
-    const glm::vec3 a_minus = knee + minus * (ankle - knee);
-    const bool use_plus = std::fabs(glm::length(a_plus - hip) - reach) <=
-                          std::fabs(glm::length(a_minus - hip) - reach);
-    s.knee_delta = use_plus ? plus : minus;
-    ankle_bent = use_plus ? a_plus : a_minus;
+  const glm::vec3 thigh = knee - hip, shin = ankle - knee;
+  if (l1 > 0 && l2 > 0) {
+    const glm::vec3 t = thigh / l1;
+    // Where the shin leaves the thigh's line, and how far it bends from
+    // straight (radians).
+    const glm::vec3 off_line = shin - glm::dot(shin, t) * t;
+    const float bend = KneeBendRad(hip, knee, ankle);
+    // The hint's side: the bend normal n gives the side t × n.
+    glm::vec3 hint_side = glm::cross(t, bend_hint);
+    const bool has_hint = glm::length(hint_side) > 1e-6f;
+    glm::vec3 side = glm::length(off_line) > 1e-9f
+                         ? off_line / glm::length(off_line)
+                         : glm::vec3(0.0f);
+    if (has_hint && bend < kHintBendRad) {
+      hint_side = glm::normalize(hint_side);
+      // The chain's own side blends into the hint's as it straightens (all
+      // hint when straight); bent the other way by less than kHintBendRad,
+      // it is taken for noise.
+      if (glm::dot(side, hint_side) > 0) {
+        const float w = bend / kHintBendRad;
+        side = glm::normalize(w * side + (1.0f - w) * hint_side);
+      } else {
+        side = hint_side;
+      }
+    }
+    if (glm::length(side) > 0.5f) {
+      // The interior angle β at the knee for the wanted reach; the shin then
+      // points along −cos β · t + sin β · side.
+      const float cos_beta =
+          (l1 * l1 + l2 * l2 - reach * reach) / (2.0f * l1 * l2);
+      const float beta = std::acos(std::clamp(cos_beta, -1.0f, 1.0f));
+      const glm::vec3 dir = -std::cos(beta) * t + std::sin(beta) * side;
+      s.knee_delta = RotationBetween(shin, dir);
+      ankle_bent = knee + l2 * dir;
+    }
   }
   // 2. Swing the leg about the hip onto the target's direction.
   if (wanted > 1e-6f)

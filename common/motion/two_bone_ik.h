@@ -2,11 +2,10 @@
 //
 // World space, metres; quaternions are glm::quat (w, x, y, z), unit, acting on
 // column vectors. The solve is two rotations:
-//  1. the knee bends (or straightens) about the chain's bend normal n =
-//     normalize((ankle − hip) × (knee − hip)) — the knee's hinge axis for a
-//     leg whose thigh and shin lie in the plane of the hinge, as in CMU's
-//     skeletons — until |ankle − hip| equals the wanted reach (law of
-//     cosines);
+//  1. the knee bends (or straightens) in the plane of thigh and shin — about
+//     the knee's hinge axis for a leg whose thigh and shin lie in the plane
+//     of the hinge, as in CMU's skeletons — until |ankle − hip| equals the
+//     wanted reach (law of cosines);
 //  2. the hip swings the whole leg by the smallest rotation taking the new
 //     hip->ankle direction onto hip->target.
 // The reach is clamped to [|l1 − l2| + ε, max_reach_m]: a target further away
@@ -26,10 +25,26 @@ namespace motiongraph {
 // min_bend_rad).
 float MaxLegReach(float l1_m, float l2_m, float min_bend_rad);
 
+// How far the chain hip -> knee -> ankle bends at the knee from straight,
+// radians in [0, π] (0: straight).
+float KneeBendRad(const glm::vec3& hip, const glm::vec3& knee,
+                  const glm::vec3& ankle);
+
+// Below this bend from straight (radians, 5 degrees) SolveTwoBoneIk bends the
+// knee towards the hint's side rather than the chain's own: on subject 16 the
+// source knee rests at exactly 0 in some stance frames, where the chain's own
+// side is rounding noise that flips from frame to frame (a knee bent forwards
+// in one frame and backwards in the next).
+inline constexpr float kHintBendRad = 0.0872665f;
+
 // World rotations that move the ankle of (hip, knee, ankle) onto `target`: the
 // knee's world rotation becomes hip_delta · knee_delta · (old), the hip's
-// hip_delta · (old); `bend_hint` is the bend normal to use when the chain is
-// straight (any vector not along the leg; e.g. the pelvis' sideways axis).
+// hip_delta · (old). The knee bends in the plane of thigh and shin, to the
+// side the shin leaves the thigh's line; `bend_hint` is a bend normal
+// ((ankle − hip) × (knee − hip) of the chain bent the usual way; e.g. from a
+// frame where it was clearly bent) whose side takes over linearly as the
+// chain straightens below kHintBendRad, and entirely when it is straight or
+// bent the other way by less than that. A hint along the thigh is ignored.
 struct TwoBoneIkSolution {
   glm::quat hip_delta{1.0f, 0.0f, 0.0f, 0.0f};
   glm::quat knee_delta{1.0f, 0.0f, 0.0f, 0.0f};

@@ -340,10 +340,14 @@ void FootskateCleaner::CleanFrame(const Clip& raw, int f, Clip& out) {
   // by the goal's rotation).
   for (int l = 0; l < nl; ++l) {
     const FootLeg& leg = legs_[l];
-    const glm::vec3 n = glm::cross(pos_[leg.ankle] - pos_[leg.hip],
-                                   pos_[leg.knee] - pos_[leg.hip]);
-    if (glm::length(n) > 1e-5f)
+    // The knee's bend normal, in its own frame, from the last frame where
+    // the source leg was clearly bent (SolveTwoBoneIk's hint).
+    if (KneeBendRad(pos_[leg.hip], pos_[leg.knee], pos_[leg.ankle]) >=
+        kHintBendRad) {
+      const glm::vec3 n = glm::cross(pos_[leg.ankle] - pos_[leg.hip],
+                                     pos_[leg.knee] - pos_[leg.hip]);
       bend_local_[l] = glm::inverse(global_[leg.knee]) * glm::normalize(n);
+    }
     LegGoal& g = goals[l];
     if (!g.constrained) continue;
     SoftenReach(l, g);

@@ -231,6 +231,28 @@ TEST(TwoBoneIkTest, OutOfReachStopsShortWithTheKneeBent) {
   EXPECT_LE(interior, 3.14159265f - margin + 1e-3f);
 }
 
+TEST(TwoBoneIkTest, AStraightLegBendsToTheHintsSideWhateverItsNoise) {
+  // A knee at its 0° limit lies on the hip-ankle line up to rounding, a
+  // micrometre to either side; the knee must bend forward (+Z) every time, as
+  // the hint says, not to the side of the noise. The hint is the bend normal
+  // (ankle − hip) × (knee − hip) of this leg with its knee forward: −X.
+  for (const float noise : {1e-6f, -1e-6f, 0.0f}) {
+    const glm::vec3 hip(0, 1, 0), knee(0, 0.55f, noise), ankle(0, 0.1f, 0);
+    const glm::vec3 target(0, 0.25f, 0.05f);
+    const TwoBoneIkSolution s =
+        SolveTwoBoneIk(hip, knee, ankle, target, MaxLegReach(0.45f, 0.45f, 0),
+                       glm::vec3(-1, 0, 0));
+    const glm::vec3 new_knee = hip + s.hip_delta * (knee - hip);
+    const glm::vec3 new_ankle =
+        new_knee + s.hip_delta * s.knee_delta * (ankle - knee);
+    EXPECT_LT(glm::length(new_ankle - target), 1e-4f) << noise;
+    // Forward of the hip-target line, by a clearly bent knee.
+    const glm::vec3 u = glm::normalize(target - hip);
+    const glm::vec3 off = (new_knee - hip) - glm::dot(new_knee - hip, u) * u;
+    EXPECT_GT(off.z, 0.1f) << noise;
+  }
+}
+
 TEST(TwoBoneIkTest, AppliedToASkeletonTheFootKeepsItsOrientation) {
   // root -> hip -> knee -> ankle -> toe as local rotations, solved and
   // checked by forward kinematics.
