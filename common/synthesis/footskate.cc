@@ -39,13 +39,18 @@ int FootskateDelayFrames(const FootskateOptions& o, double fps) {
 FootskateCleaner::FootskateCleaner(const Skeleton& skeleton,
                                    std::vector<ContactPoint> points,
                                    std::vector<FootLeg> legs, double fps,
-                                   const FootskateOptions& options)
+                                   const FootskateOptions& options,
+                                   std::vector<float> speed_limits_rad_s)
     : skeleton_(skeleton),
       points_(std::move(points)),
       legs_(std::move(legs)),
       fps_(fps),
-      options_(options) {
+      options_(options),
+      speed_limits_rad_s_(std::move(speed_limits_rad_s)) {
   assert(points_.size() <= 32 && fps > 0);
+  assert(speed_limits_rad_s_.empty() ||
+         speed_limits_rad_s_.size() ==
+             static_cast<std::size_t>(skeleton.num_joints()));
   fade_in_ = AtLeastOneFrame(options.fade_in_s, fps);
   fade_out_ = AtLeastOneFrame(options.fade_out_s, fps);
   target_frames_ = AtLeastOneFrame(options.target_s, fps);
@@ -303,6 +308,37 @@ glm::vec3 FootskateCleaner::RootShift(const LegGoal* goals, int n,
   return shift;
 }
 
+void FootskateCleaner::LimitFadingSpeeds(const Clip& raw, int f,
+                                         const LegGoal* goals, int num_legs,
+                                         const Clip& out, bool* slowed) {
+  std::fill(slowed, slowed + num_legs, false);
+  if (f == 0 || speed_limits_rad_s_.empty()) return;
+  const auto previous = out.rotations(f - 1);
+  const auto raw_previous = raw.rotations(f - 1);
+  const auto raw_now = raw.rotations(f);
+  for (int l = 0; l < num_legs; ++l) {
+    const LegGoal& g = goals[l];
+    // A full lock holds its foot exactly (the root moves instead).
+    if (g.ankle_locked || g.toe_locked) continue;
+    bool held = false;
+    for (int j : {legs_[l].hip, legs_[l].knee, legs_[l].ankle}) {
+      const float limit = std::max(
+          speed_limits_rad_s_[j],
+          glm::length(AngularVelocity(raw_previous[j], raw_now[j], fps_)));
+      const float speed =
+          glm::length(AngularVelocity(previous[j], local_[j], fps_));
+      if (!(limit > 0) || speed <= limit) continue;
+      const glm::quat from = previous[j];
+      glm::quat to = local_[j];
+      if (glm::dot(from, to) < 0) to = -to;
+      local_[j] = glm::normalize(glm::slerp(from, to, limit / speed));
+      held = true;
+    }
+    slowed[l] = held;
+    stats_.speed_limited_leg_frames += held;
+  }
+}
+
 void FootskateCleaner::CleanFrame(const Clip& raw, int f, Clip& out) {
   const int nj = skeleton_.num_joints();
   const auto parents = skeleton_.parents();
@@ -358,6 +394,8 @@ void FootskateCleaner::CleanFrame(const Clip& raw, int f, Clip& out) {
                    glm::normalize(g.foot_turn * global_[leg.ankle]), local_,
                    global_);
   }
+  bool slowed[kMaxLegs];
+  LimitFadingSpeeds(raw, f, goals, nl, out, slowed);
   out.root_positions.push_back(root);
   out.local_rotations.insert(out.local_rotations.end(), local_.begin(),
                              local_.end());
@@ -368,8 +406,9 @@ void FootskateCleaner::CleanFrame(const Clip& raw, int f, Clip& out) {
     const LegGoal& g = goals[l];
     if (!g.constrained) continue;
     const FootLeg& leg = legs_[l];
-    stats_.max_ankle_error_m = std::max<double>(
-        stats_.max_ankle_error_m, glm::length(pos_[leg.ankle] - g.ankle));
+    double& worst =
+        slowed[l] ? stats_.max_speed_limited_lag_m : stats_.max_ankle_error_m;
+    worst = std::max<double>(worst, glm::length(pos_[leg.ankle] - g.ankle));
     if (g.ankle_locked) {
       stats_.max_lock_error_m = std::max<double>(
           stats_.max_lock_error_m, glm::length(pos_[leg.ankle] - g.ankle_lock));

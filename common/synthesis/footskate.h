@@ -79,7 +79,7 @@ struct FootskateStats {
   // Leg-frames with a lock weight above 0.
   int constrained_leg_frames = 0;
   // Largest distance from a constrained ankle to its IK target after the
-  // solve, metres.
+  // solve, metres (legs the speed limit slowed count below instead).
   double max_ankle_error_m = 0;
   // Largest distance from a point inside one of its plants (not fading) to
   // its lock, metres.
@@ -89,6 +89,11 @@ struct FootskateStats {
   // (metres).
   int root_adjusted_frames = 0;
   double max_root_shift_m = 0;
+  // Leg-frames whose hip, knee or ankle the speed limit slowed (see
+  // FootskateCleaner), and the largest distance it left such an ankle from
+  // its (fading) target, metres.
+  int speed_limited_leg_frames = 0;
+  double max_speed_limited_lag_m = 0;
   // Per joint: the largest rotation speed of the correction (cleaned local
   // rotation times the uncleaned one's inverse), rad/s.
   std::vector<float> max_correction_speed_rad_s;
@@ -100,9 +105,21 @@ class FootskateCleaner {
  public:
   // `points` and `legs` as in a FootContactTable and LegsOf (at most 32
   // points); `fps` > 0. `skeleton` must outlive the cleaner.
+  // `speed_limits_rad_s` (one per joint, or empty for none): where a leg is
+  // not held by a full lock — a lock fading in or out, or a free leg whose
+  // correction is unwinding — its hip, knee and ankle turn at most
+  // max(limit, their uncleaned speed at that frame) from the previous
+  // cleaned frame, and catch up in later frames. A fading lock is a soft
+  // target, so its foot may lag it there (FootskateStats); without the limit
+  // a knee the lock held far from its own bend snaps back within the fade
+  // faster than the source ever turns it. The synthesis passes the fastest
+  // each joint turns in the source clips (SourceMotionStats): on five paths
+  // on five graphs the p99 instead left fading feet up to 12 cm behind, the
+  // fastest up to 4 cm.
   FootskateCleaner(const Skeleton& skeleton, std::vector<ContactPoint> points,
                    std::vector<FootLeg> legs, double fps,
-                   const FootskateOptions& options = {});
+                   const FootskateOptions& options = {},
+                   std::vector<float> speed_limits_rad_s = {});
 
   // `raw` holds every uncleaned frame so far (world frame) and `contacts` one
   // mask per frame of it (bit i: points[i] planted). Appends to `out` — which
@@ -162,6 +179,11 @@ class FootskateCleaner {
   const Plant* OverlappingLock(int point, const Plant& p) const;
   Offset OffsetAt(int point, int f) const;
   float Weight(const Plant& p, int f) const;
+  // Slows the legs that no full lock holds to the speed limits (see the
+  // constructor), against the previous cleaned frame of `out`; sets
+  // `slowed[l]` per leg.
+  void LimitFadingSpeeds(const Clip& raw, int f, const LegGoal* goals,
+                         int num_legs, const Clip& out, bool* slowed);
   void CleanFrame(const Clip& raw, int f, Clip& out);
 
   const Skeleton& skeleton_;
@@ -174,6 +196,7 @@ class FootskateCleaner {
   std::vector<glm::vec3> bend_local_;
   double fps_;
   FootskateOptions options_;
+  std::vector<float> speed_limits_rad_s_;
   int fade_in_ = 1, fade_out_ = 1, target_frames_ = 1, delay_ = 1,
       merge_gap_ = 1;
   int known_ = 0;

@@ -234,6 +234,8 @@ std::string MetricsToJson(const SynthesisMetrics& m, bool pretty) {
   w.Key("ik_constrained_leg_frames").Int(m.ik_constrained_leg_frames);
   w.Key("ik_max_ankle_error_m").Number(m.ik_max_ankle_error_m);
   w.Key("ik_max_lock_error_m").Number(m.ik_max_lock_error_m);
+  w.Key("speed_limited_leg_frames").Int(m.speed_limited_leg_frames);
+  w.Key("max_speed_limited_lag_m").Number(m.max_speed_limited_lag_m);
   w.Key("root_adjusted_frames").Int(m.root_adjusted_frames);
   w.Key("max_root_shift_m").Number(m.max_root_shift_m);
   w.Key("max_correction_speed_ratio").Number(m.max_correction_speed_ratio);

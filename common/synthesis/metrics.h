@@ -119,6 +119,11 @@ struct SynthesisMetrics {
   int ik_constrained_leg_frames = 0;
   double ik_max_ankle_error_m = 0;
   double ik_max_lock_error_m = 0;
+  // Leg-frames where no joint was let turn faster than its source fastest
+  // (the cleanup's speed limit on legs without a full lock), and the largest
+  // distance a slowed ankle lagged its fading target (metres).
+  int speed_limited_leg_frames = 0;
+  double max_speed_limited_lag_m = 0;
   int root_adjusted_frames = 0;
   double max_root_shift_m = 0;
   double max_correction_speed_ratio = 0;

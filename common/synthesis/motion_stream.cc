@@ -9,7 +9,8 @@ namespace motiongraph {
 MotionStream::MotionStream(const MotionGraph& graph,
                            const FootContacts& contacts, bool cleanup,
                            const FootskateOptions& footskate,
-                           TransitionBlend blend)
+                           TransitionBlend blend,
+                           std::span<const float> speed_limits_rad_s)
     : graph_(graph), contacts_(contacts), blend_(blend) {
   raw_.name = "walk";
   raw_.frame_rate_hz = graph.frame_rate_hz();
@@ -23,7 +24,9 @@ MotionStream::MotionStream(const MotionGraph& graph,
         std::vector<ContactPoint>(contacts.points().begin(),
                                   contacts.points().end()),
         std::vector<FootLeg>(contacts.legs().begin(), contacts.legs().end()),
-        graph.frame_rate_hz(), footskate);
+        graph.frame_rate_hz(), footskate,
+        std::vector<float>(speed_limits_rad_s.begin(),
+                           speed_limits_rad_s.end()));
   }
 }
 

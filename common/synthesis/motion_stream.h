@@ -25,10 +25,12 @@ namespace motiongraph {
 class MotionStream {
  public:
   // `graph` and `contacts` must outlive the stream. Cleanup runs when asked
-  // and the graph has contact points.
+  // and the graph has contact points; `speed_limits_rad_s` (per joint, or
+  // empty) limits the legs it does not lock (FootskateCleaner).
   MotionStream(const MotionGraph& graph, const FootContacts& contacts,
                bool cleanup, const FootskateOptions& footskate,
-               TransitionBlend blend);
+               TransitionBlend blend,
+               std::span<const float> speed_limits_rad_s = {});
 
   // Plays placed edges (in walk order) and cleans what became final.
   void Append(std::span<const PlacedEdge> edges);

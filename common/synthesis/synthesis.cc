@@ -65,6 +65,8 @@ void AddMotionNumbers(const MotionStream& stream, const MotionOptions& o,
   m.ik_constrained_leg_frames = st->constrained_leg_frames;
   m.ik_max_ankle_error_m = st->max_ankle_error_m;
   m.ik_max_lock_error_m = st->max_lock_error_m;
+  m.speed_limited_leg_frames = st->speed_limited_leg_frames;
+  m.max_speed_limited_lag_m = st->max_speed_limited_lag_m;
   m.root_adjusted_frames = st->root_adjusted_frames;
   m.max_root_shift_m = st->max_root_shift_m;
   for (std::size_t j = 0; j < st->max_correction_speed_rad_s.size(); ++j) {
@@ -153,7 +155,8 @@ absl::StatusOr<SynthesisResult> SynthesizePath(
   double first_chunk_wall_s = -1;
   const MotionOptions& mo = options.motion;
   MotionStream stream(g.graph, g.contacts, mo.cleanup, mo.footskate,
-                      mo.transition_blend);
+                      mo.transition_blend,
+                      g.source_stats.rotation_speed_max_rad_s);
   int delivered = 0;
   bool stopped = false, finished = false;
   absl::StatusOr<SearchResult> found = SearchPath(
@@ -240,7 +243,8 @@ absl::StatusOr<SynthesisResult> SynthesizeRandomWalk(
   SynthesisResult result;
   const MotionOptions& mo = options.motion;
   MotionStream stream(g.graph, g.contacts, mo.cleanup, mo.footskate,
-                      mo.transition_blend);
+                      mo.transition_blend,
+                      g.source_stats.rotation_speed_max_rad_s);
   const int piece = std::max(
       1,
       static_cast<int>(std::lround(options.chunk_s * g.graph.frame_rate_hz())));

@@ -85,10 +85,13 @@ void PrintMetrics(const SynthesisMetrics& m, const Skeleton& skeleton,
       m.avg_footslide_per_transition_frame_m);
   if (m.cleanup) {
     std::printf(
-        "  cleanup: IK error %.3f mm, lock error %.3f mm; root moved on %d "
-        "frames (max %.2f cm); correction speed %.2fx the source p99; "
-        "%.3f ms CPU per second of motion; delay %d frames (%.3f s)\n",
+        "  cleanup: IK error %.3f mm, lock error %.3f mm; %d leg-frames "
+        "slowed to the source's speed (fading foot up to %.1f cm behind); "
+        "root moved on %d frames (max %.2f cm); correction speed %.2fx the "
+        "source p99; %.3f ms CPU per second of motion; delay %d frames (%.3f "
+        "s)\n",
         1000 * m.ik_max_ankle_error_m, 1000 * m.ik_max_lock_error_m,
+        m.speed_limited_leg_frames, 100 * m.max_speed_limited_lag_m,
         m.root_adjusted_frames, 100 * m.max_root_shift_m,
         m.max_correction_speed_ratio, m.cleanup_cpu_ms_per_motion_s,
         m.cleanup_delay_frames, m.cleanup_delay_s);

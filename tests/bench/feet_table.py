@@ -56,12 +56,14 @@ def main():
     cm = 100.0
     print("| Path | drift cm/frame before -> after | skate ratio before -> after"
           " | IK error ankle / toe (mm) | root moved (frames, max cm) |"
+          " slowed to the source's speed (leg-frames, fading foot behind"
+          " by cm) |"
           " rotation speed / p99 before -> after |"
           " fastest joint / its source fastest before -> after |"
           " correction / p99 |"
           " RMS before -> after (cm) | cross-track RMS before -> after (cm) |"
           " cleanup CPU ms per s |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for name, r in rows:
         b, a = r[("linear", False)], r[("linear", True)]
         print(f"| {name} | {b['mean_slide_per_contact_m'] * cm:.3f} -> "
@@ -71,6 +73,8 @@ def main():
               f"{a['ik_max_lock_error_m'] * 1000:.3f} | "
               f"{a['root_adjusted_frames']} of {a['frames']}, "
               f"{a['max_root_shift_m'] * cm:.2f} | "
+              f"{a['speed_limited_leg_frames']}, "
+              f"{a['max_speed_limited_lag_m'] * cm:.1f} | "
               f"{b['max_rotation_speed_ratio']:.2f} -> "
               f"{a['max_rotation_speed_ratio']:.2f} | "
               f"{b['max_rotation_speed_over_source_max']:.2f} -> "

@@ -10,6 +10,7 @@
 #include "common/motion/foot_contacts.h"
 #include "common/motion/kinematics.h"
 #include "common/synthesis/footskate.h"
+#include "common/synthesis/joint_speeds.h"
 #include "common/synthesis/path_io.h"
 #include "common/synthesis/synthesis.h"
 #include "tests/util/mocap_fixtures.h"
@@ -53,9 +54,8 @@ Clip CleanInChunks(FootskateCleaner& cleaner, const Clip& raw,
   return out;
 }
 
-TEST(FootskateCleanerTest, PulledAwayPlantedFootIsPutBack) {
-  // root -> lfemur -> ltibia -> lfoot -> ltoes, the knee bent; the shin
-  // swings ±0.15 rad while the ankle is said to be planted.
+// root -> lfemur -> ltibia -> lfoot -> ltoes: one leg.
+absl::StatusOr<BuiltSkeleton> OneLegSkeleton() {
   SkeletonBuilder b("leg");
   b.AddJoint(JointSpec{.name = "root"});
   b.AddJoint(JointSpec{.name = "lfemur",
@@ -69,7 +69,13 @@ TEST(FootskateCleanerTest, PulledAwayPlantedFootIsPutBack) {
                        .offset_m = glm::vec3(0, -0.42f, 0)});
   b.AddJoint(JointSpec{
       .name = "ltoes", .parent = "lfoot", .offset_m = glm::vec3(0, 0, 0.15f)});
-  auto built = b.Build();
+  return b.Build();
+}
+
+TEST(FootskateCleanerTest, PulledAwayPlantedFootIsPutBack) {
+  // One leg, the knee bent; the shin swings ±0.15 rad while the ankle is
+  // said to be planted.
+  auto built = OneLegSkeleton();
   ASSERT_OK(testing::ToStatus(built));
   const Skeleton& s = built->skeleton;
   const auto legs = FindLegs(s);
@@ -112,6 +118,80 @@ TEST(FootskateCleanerTest, PulledAwayPlantedFootIsPutBack) {
   EXPECT_LT(moved_after, 1e-3f);  // Back within 1 mm, every frame.
   EXPECT_LT(cleaner.stats().max_ankle_error_m, 1e-3);
   EXPECT_EQ(cleaner.stats().frames, n);
+}
+
+TEST(FootskateCleanerTest, AFadingLockTurnsNoJointFasterThanItsLimit) {
+  // The leg stands still while the root walks on at 0.6 m/s; the ankle is
+  // planted for the first half second, so the lock swings the leg back, and
+  // lets go of it over the fade-out. Without a limit the leg swings forward
+  // again within the fade; with one (1 rad/s for every joint: the leg's raw
+  // joints never turn) it catches up more slowly, and a full lock still holds.
+  auto built = OneLegSkeleton();
+  ASSERT_OK(testing::ToStatus(built));
+  const Skeleton& s = built->skeleton;
+  const auto legs = FindLegs(s);
+  ASSERT_EQ(legs.size(), 1u);
+  const auto points = ContactPointsOf(legs);
+  Clip raw;
+  raw.name = "walking-on";
+  raw.frame_rate_hz = 30;
+  raw.num_joints = 5;
+  const int n = 60, plant_end = 15;
+  std::vector<std::uint32_t> masks(n, 0u);
+  for (int f = 0; f < n; ++f) {
+    if (f < plant_end) masks[f] = 1u;  // The ankle.
+    raw.root_positions.emplace_back(0.0f, 0.95f, 0.6f * f / 30.0f);
+    raw.local_rotations.push_back(glm::quat(1, 0, 0, 0));
+    raw.local_rotations.push_back(glm::angleAxis(0.3f, glm::vec3(1, 0, 0)));
+    raw.local_rotations.push_back(glm::angleAxis(-0.6f, glm::vec3(1, 0, 0)));
+    raw.local_rotations.push_back(glm::angleAxis(0.3f, glm::vec3(1, 0, 0)));
+    raw.local_rotations.push_back(glm::quat(1, 0, 0, 0));
+  }
+  constexpr float kLimit = 1.0f;
+  const int leg_joints[] = {legs[0].hip, legs[0].knee, legs[0].ankle};
+  auto fastest_after_plant = [&](const Clip& out) {
+    float fastest = 0;
+    for (int f = plant_end; f < n; ++f)
+      for (int j : leg_joints)
+        fastest = std::max(
+            fastest, glm::length(AngularVelocity(out.rotations(f - 1)[j],
+                                                 out.rotations(f)[j], 30.0)));
+    return fastest;
+  };
+  auto held_lock = [&](const Clip& out) {
+    const auto pos = Positions(s, out);
+    float worst = 0;
+    for (int f = 1; f < plant_end; ++f)
+      worst = std::max(
+          worst, glm::length(pos[f * 5 + legs[0].ankle] - pos[legs[0].ankle]));
+    return worst;
+  };
+  FootskateCleaner free_cleaner(s, points, legs, raw.frame_rate_hz);
+  const Clip unlimited = CleanInChunks(free_cleaner, raw, masks, 7);
+  FootskateCleaner limited_cleaner(s, points, legs, raw.frame_rate_hz, {},
+                                   std::vector<float>(5, kLimit));
+  const Clip limited = CleanInChunks(limited_cleaner, raw, masks, 7);
+  std::printf(
+      "[footskate] fading lock: fastest leg joint %.2f rad/s unlimited, "
+      "%.2f limited (limit %.1f); %d leg-frames slowed, ankle up to %.1f cm "
+      "behind its fading target\n",
+      fastest_after_plant(unlimited), fastest_after_plant(limited), kLimit,
+      limited_cleaner.stats().speed_limited_leg_frames,
+      100 * limited_cleaner.stats().max_speed_limited_lag_m);
+  EXPECT_GT(fastest_after_plant(unlimited), 2 * kLimit);  // It would pop.
+  EXPECT_LE(fastest_after_plant(limited), kLimit * 1.001f);
+  EXPECT_GT(limited_cleaner.stats().speed_limited_leg_frames, 0);
+  EXPECT_EQ(free_cleaner.stats().speed_limited_leg_frames, 0);
+  // The full lock holds either way.
+  EXPECT_LT(held_lock(unlimited), 1e-3f);
+  EXPECT_LT(held_lock(limited), 1e-3f);
+  // And the leg has caught up with the raw pose by the end.
+  for (int j : leg_joints) {
+    EXPECT_LT(testing::RotationAngle(glm::dquat(limited.rotations(n - 1)[j]),
+                                     glm::dquat(raw.rotations(n - 1)[j])),
+              1e-3)
+        << j;
+  }
 }
 
 TEST(FootskateCleanerTest, RealWalkIsLeftAlmostUnchanged) {
@@ -246,6 +326,28 @@ TEST(FootskateSynthesisTest, CleanupMovesTheRootSmoothlyAndAddsNoPops) {
   EXPECT_GE(after.fastest_joint, 0);
   EXPECT_NEAR(after.source_rotation_spike_share, 0.01, 0.002);
   EXPECT_LT(after.rotation_spike_share, after.source_rotation_spike_share);
+}
+
+TEST(FootskateSynthesisTest, AFigureEightOnTheWalksAddsNoPops) {
+  // Its walk lets locks fade out with the leg far from its own pose: without
+  // the cleanup's speed limit a hip then turns at 1.10 x its source fastest.
+  auto path = Path::FromPolyline(FigureEightPath(1.5), 0.01);
+  ASSERT_OK(testing::ToStatus(path));
+  const auto clean = SynthesizePath(Walks(), *path, SearchOptions{});
+  ASSERT_OK(testing::ToStatus(clean));
+  const SynthesisMetrics& m = clean->metrics;
+  std::printf(
+      "[feet] figure-eight: fastest joint %.2f x its source fastest (joint "
+      "%d); %d leg-frames slowed, a fading foot up to %.1f cm behind; IK "
+      "error %.3f mm, drift %.4f cm per contact frame\n",
+      m.max_rotation_speed_over_source_max, m.fastest_joint,
+      m.speed_limited_leg_frames, 100 * m.max_speed_limited_lag_m,
+      1000 * m.ik_max_ankle_error_m, 100 * m.mean_slide_per_contact_m);
+  // At most as fast as the source ever turns it (the speed limit slows to
+  // exactly that, up to float rounding).
+  EXPECT_LE(m.max_rotation_speed_over_source_max, 1.001);
+  EXPECT_LT(m.ik_max_ankle_error_m, 1e-3);
+  EXPECT_LE(m.mean_slide_per_contact_m, 0.001);
 }
 
 TEST(FootskateSynthesisTest, ExportedMotionHoldsTheCleanedFeet) {
