@@ -57,6 +57,13 @@ void ServerMetrics(const v1::StreamSummary& summary, bool random_walk) {
             100.0 * m.max_root_shift_m(), m.cleanup_cpu_ms_per_motion_s()),
         "Footskate cleanup: largest IK target error, largest root move, CPU "
         "per second of motion");
+    Row("Speed limit",
+        absl::StrFormat("%d leg-frames, foot lag %.1f cm",
+                        m.speed_limited_leg_frames(),
+                        100.0 * m.max_speed_limited_lag_m()),
+        "Leg-frames the cleanup slowed so that no leg joint turned faster "
+        "than the source ever turns it, and how far a fading foot lagged its "
+        "target meanwhile");
   } else {
     Row("Cleanup", "off");
   }

@@ -76,6 +76,8 @@ void MetricsToProto(const SynthesisMetrics& m, motiongraph::v1::Metrics* out) {
   out->set_ik_max_error_m(m.ik_max_ankle_error_m);
   out->set_root_adjusted_frames(m.root_adjusted_frames);
   out->set_max_root_shift_m(m.max_root_shift_m);
+  out->set_speed_limited_leg_frames(m.speed_limited_leg_frames);
+  out->set_max_speed_limited_lag_m(m.max_speed_limited_lag_m);
   out->set_cleanup_cpu_ms_per_motion_s(m.cleanup_cpu_ms_per_motion_s);
   out->set_cleanup_delay_s(m.cleanup_delay_s);
   out->set_max_rotation_speed_ratio(m.max_rotation_speed_ratio);

@@ -309,9 +309,11 @@ def report(header, frames, summary, timing):
                           m.skate_ratio, "on" if m.cleanup else "off"))
     if m.cleanup:
         print("  cleanup: IK error %.2f mm, root moved on %d frames (max %.1f cm), "
+              "%d leg-frames slowed to the source's speed (foot lag up to %.1f cm), "
               "%.3f ms CPU per second of motion, %.3f s behind"
               % (1000 * m.ik_max_error_m, m.root_adjusted_frames,
-                 100 * m.max_root_shift_m, m.cleanup_cpu_ms_per_motion_s,
+                 100 * m.max_root_shift_m, m.speed_limited_leg_frames,
+                 100 * m.max_speed_limited_lag_m, m.cleanup_cpu_ms_per_motion_s,
                  m.cleanup_delay_s))
     print("  transitions %s: largest velocity jump %.2f rad/s (source p99 %.2f)"
           % (pb.TransitionBlend.Name(m.transition_blend)[len("TRANSITION_BLEND_"):].lower(),
