@@ -79,6 +79,8 @@ FootskateCleaner::FootskateCleaner(const Skeleton& skeleton,
     // Until a bent frame is seen: the knee bends about its parent's x axis.
     bend_local_.push_back(glm::vec3(1.0f, 0.0f, 0.0f));
   }
+  previous_foot_.assign(legs_.size(), glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
+  previous_raw_foot_ = previous_foot_;
   plants_.resize(points_.size());
   first_pending_.assign(points_.size(), 0);
   const int nj = skeleton.num_joints();
@@ -260,7 +262,34 @@ FootskateCleaner::LegGoal FootskateCleaner::GoalOf(int l, int f) const {
   // fades can also sum to a full weight).
   if (a.inside != t.inside) mu = a.inside ? 1.0f : 0.0f;
   g.ankle = mu * at_ankle + (1.0f - mu) * at_toe;
+  g.has_toe_goal = true;
+  g.toe_offset = v0;
+  g.at_ankle = at_ankle;
+  g.mu = mu;
   return g;
+}
+
+bool FootskateCleaner::LimitFootTurn(int l, int f, LegGoal& g) const {
+  const FootLeg& leg = legs_[l];
+  if (f == 0 || speed_limits_rad_s_.empty() || !g.has_toe_goal ||
+      (g.ankle_locked && g.toe_locked))
+    return false;
+  const glm::quat raw_foot = global_[leg.ankle];
+  const glm::quat wanted = glm::normalize(g.foot_turn * raw_foot);
+  const float limit = std::max(
+      speed_limits_rad_s_[leg.ankle],
+      glm::length(AngularVelocity(previous_raw_foot_[l], raw_foot, fps_)));
+  const float speed =
+      glm::length(AngularVelocity(previous_foot_[l], wanted, fps_));
+  if (!(limit > 0) || speed <= limit) return false;
+  glm::quat to = wanted;
+  if (glm::dot(previous_foot_[l], to) < 0) to = -to;
+  const glm::quat foot =
+      glm::normalize(glm::slerp(previous_foot_[l], to, limit / speed));
+  g.foot_turn = glm::normalize(foot * glm::inverse(raw_foot));
+  g.ankle = g.mu * g.at_ankle +
+            (1.0f - g.mu) * (g.toe_lock - g.foot_turn * g.toe_offset);
+  return true;
 }
 
 void FootskateCleaner::SoftenReach(int l, LegGoal& g) const {
@@ -349,8 +378,11 @@ void FootskateCleaner::CleanFrame(const Clip& raw, int f, Clip& out) {
 
   const int nl = std::min<int>(legs_.size(), kMaxLegs);
   LegGoal goals[kMaxLegs];
+  bool foot_slowed[kMaxLegs];
   for (int l = 0; l < nl; ++l) {
     goals[l] = GoalOf(l, f);
+    foot_slowed[l] = LimitFootTurn(l, f, goals[l]);
+    previous_raw_foot_[l] = global_[legs_[l].ankle];
     stats_.constrained_leg_frames += goals[l].constrained;
   }
   // The previous move relaxed; below a tenth of a millimetre it is gone.
@@ -396,12 +428,16 @@ void FootskateCleaner::CleanFrame(const Clip& raw, int f, Clip& out) {
   }
   bool slowed[kMaxLegs];
   LimitFadingSpeeds(raw, f, goals, nl, out, slowed);
+  for (int l = 0; l < nl; ++l) {
+    stats_.speed_limited_leg_frames += foot_slowed[l] && !slowed[l];
+  }
   out.root_positions.push_back(root);
   out.local_rotations.insert(out.local_rotations.end(), local_.begin(),
                              local_.end());
 
   // How well the targets were met, and how fast the correction turns.
   ForwardKinematics(parents, skeleton_.offsets(), root, local_, pos_, global_);
+  for (int l = 0; l < nl; ++l) previous_foot_[l] = global_[legs_[l].ankle];
   for (int l = 0; l < nl; ++l) {
     const LegGoal& g = goals[l];
     if (!g.constrained) continue;

@@ -89,9 +89,9 @@ struct FootskateStats {
   // (metres).
   int root_adjusted_frames = 0;
   double max_root_shift_m = 0;
-  // Leg-frames whose hip, knee or ankle the speed limit slowed (see
-  // FootskateCleaner), and the largest distance it left such an ankle from
-  // its (fading) target, metres.
+  // Leg-frames whose hip, knee, ankle or foot turn the speed limit slowed
+  // (see FootskateCleaner), and the largest distance it left such an ankle
+  // from its (fading) target, metres.
   int speed_limited_leg_frames = 0;
   double max_speed_limited_lag_m = 0;
   // Per joint: the largest rotation speed of the correction (cleaned local
@@ -109,9 +109,12 @@ class FootskateCleaner {
   // not held by a full lock — a lock fading in or out, or a free leg whose
   // correction is unwinding — its hip, knee and ankle turn at most
   // max(limit, their uncleaned speed at that frame) from the previous
-  // cleaned frame, and catch up in later frames. A fading lock is a soft
-  // target, so its foot may lag it there (FootskateStats); without the limit
-  // a knee the lock held far from its own bend snaps back within the fade
+  // cleaned frame, and catch up in later frames; and a foot not held by both
+  // its locks (a heel lock fading under a toe lock, say) turns in the world
+  // at most max(its ankle's limit, its uncleaned turn), its ankle target
+  // following so that the fuller lock still holds exactly. A fading lock is a
+  // soft target, so its foot may lag it there (FootskateStats); without the
+  // limit a knee the lock held far from its own bend snaps back within the fade
   // faster than the source ever turns it. The synthesis passes the fastest
   // each joint turns in the source clips (SourceMotionStats): on five paths
   // on five graphs the p99 instead left fading feet up to 12 cm behind, the
@@ -152,9 +155,20 @@ class FootskateCleaner {
     // plants (not fading).
     glm::vec3 ankle_lock{0.0f}, toe_lock{0.0f};
     bool ankle_locked = false, toe_locked = false;
+    // With a toe lock: the raw ankle-to-toe vector, the foot anchored at the
+    // ankle's wanted position, and the share mu of that anchor in `ankle`
+    // (the rest anchored at the toe's).
+    bool has_toe_goal = false;
+    glm::vec3 toe_offset{0.0f}, at_ankle{0.0f};
+    float mu = 1.0f;
   };
   static constexpr int kMaxLegs = 32;
   LegGoal GoalOf(int leg, int f) const;
+  // Slows the turn of a foot that is not held by both its locks so that its
+  // world orientation turns at most max(the ankle's speed limit, its
+  // uncleaned turn) from the previous cleaned frame, the ankle target
+  // following so that the fuller lock still holds. True when it did.
+  bool LimitFootTurn(int leg, int f, LegGoal& goal) const;
   // Moves a fading lock's ankle target inside the soft zone of its reach
   // (FootskateOptions::soft_reach_share).
   void SoftenReach(int leg, LegGoal& goal) const;
@@ -205,6 +219,9 @@ class FootskateCleaner {
   std::vector<std::vector<Plant>> plants_;
   // Per point: the first plant without a target (targets come in order).
   std::vector<std::size_t> first_pending_;
+  // Per leg: the foot's world orientation at the previous cleaned frame and
+  // uncleaned (LimitFootTurn).
+  std::vector<glm::quat> previous_foot_, previous_raw_foot_;
   // Previous frame's correction per joint (speed statistics).
   std::vector<glm::quat> previous_correction_;
   // The root's move at the previous cleaned frame (metres), and its decay

@@ -194,6 +194,78 @@ TEST(FootskateCleanerTest, AFadingLockTurnsNoJointFasterThanItsLimit) {
   }
 }
 
+TEST(FootskateCleanerTest, AHeelLettingGoUnderAHeldToeTurnsTheFootNoFaster) {
+  // Heel and toe are planted for half a second while the raw foot pitches
+  // its heel up by 0.5 rad over frames 8-14 (the locks hold it flat); then
+  // the heel lets go and only the toe stays planted until frame 30. Without
+  // a limit the foot turns to its raw pitch within the heel's fade; with one
+  // (1 rad/s) it turns no faster, and the toe stays on its lock either way.
+  auto built = OneLegSkeleton();
+  ASSERT_OK(testing::ToStatus(built));
+  const Skeleton& s = built->skeleton;
+  const auto legs = FindLegs(s);
+  ASSERT_EQ(legs.size(), 1u);
+  const auto points = ContactPointsOf(legs);
+  ASSERT_EQ(points.size(), 2u);  // Ankle (bit 0), toe (bit 1).
+  Clip raw;
+  raw.name = "heel-off";
+  raw.frame_rate_hz = 30;
+  raw.num_joints = 5;
+  const int n = 50, heel_end = 15, toe_end = 30;
+  std::vector<std::uint32_t> masks(n, 0u);
+  for (int f = 0; f < n; ++f) {
+    masks[f] = (f < heel_end ? 1u : 0u) | (f < toe_end ? 2u : 0u);
+    const float pitch = 0.5f * std::clamp((f - 8) / 6.0f, 0.0f, 1.0f);
+    raw.root_positions.emplace_back(0.0f, 0.95f, 0.0f);
+    raw.local_rotations.push_back(glm::quat(1, 0, 0, 0));
+    raw.local_rotations.push_back(glm::angleAxis(0.3f, glm::vec3(1, 0, 0)));
+    raw.local_rotations.push_back(glm::angleAxis(-0.6f, glm::vec3(1, 0, 0)));
+    raw.local_rotations.push_back(
+        glm::angleAxis(0.3f + pitch, glm::vec3(1, 0, 0)));
+    raw.local_rotations.push_back(glm::quat(1, 0, 0, 0));
+  }
+  constexpr float kLimit = 1.0f;
+  const int ankle = legs[0].ankle, toe = legs[0].toe;
+  // The foot's world turn after the heel let go (rad/s), and how far the toe
+  // left its lock while planted (metres).
+  auto fastest_foot = [&](const Clip& out) {
+    std::vector<glm::vec3> pos(5);
+    std::vector<glm::quat> previous(5), global(5);
+    float fastest = 0;
+    for (int f = 0; f < n; ++f) {
+      ForwardKinematics(s.parents(), s.offsets(), out.root_positions[f],
+                        out.rotations(f), pos, global);
+      if (f > heel_end)
+        fastest = std::max(fastest, glm::length(AngularVelocity(
+                                        previous[ankle], global[ankle], 30.0)));
+      previous = global;
+    }
+    return fastest;
+  };
+  auto toe_drift = [&](const Clip& out) {
+    const auto pos = Positions(s, out);
+    float worst = 0;
+    for (int f = 1; f < toe_end; ++f)
+      worst = std::max(worst, glm::length(pos[f * 5 + toe] - pos[toe]));
+    return worst;
+  };
+  FootskateCleaner free_cleaner(s, points, legs, raw.frame_rate_hz);
+  const Clip unlimited = CleanInChunks(free_cleaner, raw, masks, 7);
+  FootskateCleaner limited_cleaner(s, points, legs, raw.frame_rate_hz, {},
+                                   std::vector<float>(5, kLimit));
+  const Clip limited = CleanInChunks(limited_cleaner, raw, masks, 7);
+  std::printf(
+      "[footskate] heel off under a held toe: the foot turns at up to %.2f "
+      "rad/s unlimited, %.2f limited (limit %.1f); toe off its lock %.3f / "
+      "%.3f mm\n",
+      fastest_foot(unlimited), fastest_foot(limited), kLimit,
+      1000 * toe_drift(unlimited), 1000 * toe_drift(limited));
+  EXPECT_GT(fastest_foot(unlimited), 2 * kLimit);  // It would pop.
+  EXPECT_LE(fastest_foot(limited), kLimit * 1.01f);
+  EXPECT_LT(toe_drift(unlimited), 1e-3f);
+  EXPECT_LT(toe_drift(limited), 1e-3f);
+}
+
 TEST(FootskateCleanerTest, RealWalkIsLeftAlmostUnchanged) {
   // 16_15 with its own contacts: its feet do not skate, so the cleanup has
   // little to do.
