@@ -76,8 +76,8 @@ FootskateCleaner::FootskateCleaner(const Skeleton& skeleton,
                                        options.min_knee_bend_rad));
     foot_length_m_.push_back(leg.toe >= 0 ? glm::length(offsets[leg.toe])
                                           : 0.0f);
-    // Until a bent frame is seen: the knee bends about its parent's x axis.
-    bend_local_.push_back(glm::vec3(1.0f, 0.0f, 0.0f));
+    // No hint until a clearly bent frame is seen: the chain's own side.
+    bend_local_.push_back(glm::vec3(0.0f));
   }
   previous_foot_.assign(legs_.size(), glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
   previous_raw_foot_ = previous_foot_;
@@ -269,11 +269,11 @@ FootskateCleaner::LegGoal FootskateCleaner::GoalOf(int l, int f) const {
   return g;
 }
 
-bool FootskateCleaner::LimitFootTurn(int l, int f, LegGoal& g) const {
+float FootskateCleaner::LimitFootTurn(int l, int f, LegGoal& g) const {
   const FootLeg& leg = legs_[l];
   if (f == 0 || speed_limits_rad_s_.empty() || !g.has_toe_goal ||
       (g.ankle_locked && g.toe_locked))
-    return false;
+    return -1;
   const glm::quat raw_foot = global_[leg.ankle];
   const glm::quat wanted = glm::normalize(g.foot_turn * raw_foot);
   const float limit = std::max(
@@ -281,15 +281,17 @@ bool FootskateCleaner::LimitFootTurn(int l, int f, LegGoal& g) const {
       glm::length(AngularVelocity(previous_raw_foot_[l], raw_foot, fps_)));
   const float speed =
       glm::length(AngularVelocity(previous_foot_[l], wanted, fps_));
-  if (!(limit > 0) || speed <= limit) return false;
+  if (!(limit > 0) || speed <= limit) return -1;
   glm::quat to = wanted;
   if (glm::dot(previous_foot_[l], to) < 0) to = -to;
   const glm::quat foot =
       glm::normalize(glm::slerp(previous_foot_[l], to, limit / speed));
   g.foot_turn = glm::normalize(foot * glm::inverse(raw_foot));
+  const glm::vec3 unlimited = g.ankle;
   g.ankle = g.mu * g.at_ankle +
             (1.0f - g.mu) * (g.toe_lock - g.foot_turn * g.toe_offset);
-  return true;
+  // The ankle's move for the slower turn (the fuller lock's point stays).
+  return glm::length(g.ankle - unlimited);
 }
 
 void FootskateCleaner::SoftenReach(int l, LegGoal& g) const {
@@ -305,9 +307,13 @@ void FootskateCleaner::SoftenReach(int l, LegGoal& g) const {
   g.ankle = pos_[legs_[l].hip] + d * (softened / len);
 }
 
+glm::vec3 FootskateCleaner::Riding(const glm::vec3& shift) {
+  return glm::vec3(shift.x, std::max(shift.y, 0.0f), shift.z);
+}
+
 glm::vec3 FootskateCleaner::ShiftedAnkle(const LegGoal& g,
                                          const glm::vec3& shift) {
-  return g.ankle + (1.0f - g.weight) * shift;
+  return g.ankle + (1.0f - g.weight) * Riding(shift);
 }
 
 glm::vec3 FootskateCleaner::RootShift(const LegGoal* goals, int n,
@@ -326,9 +332,14 @@ glm::vec3 FootskateCleaner::RootShift(const LegGoal* goals, int n,
           ShiftedAnkle(goals[l], shift) - (pos_[legs_[l].hip] + shift);
       const float len = glm::length(d);
       if (len > goals[l].reach + 1e-6f) {
-        // The target moves with the root by 1 − weight, so closing the
-        // excess takes a move of excess / weight.
-        shift += d * (1.0f - goals[l].reach / len) / goals[l].weight;
+        // The target rides with the root by 1 − weight (Riding: not down),
+        // so closing the excess takes a move of excess / weight, or of the
+        // excess itself downwards.
+        const glm::vec3 excess = d * (1.0f - goals[l].reach / len);
+        const float w = goals[l].weight;
+        const bool down = shift.y < 0 || (shift.y == 0 && excess.y < 0);
+        shift += glm::vec3(excess.x / w, down ? excess.y : excess.y / w,
+                           excess.z / w);
         moved = true;
       }
     }
@@ -347,7 +358,10 @@ void FootskateCleaner::LimitFadingSpeeds(const Clip& raw, int f,
   const auto raw_now = raw.rotations(f);
   for (int l = 0; l < num_legs; ++l) {
     const LegGoal& g = goals[l];
-    // A full lock holds its foot exactly (the root moves instead).
+    // A full lock holds its foot exactly (the root moves instead). So a lag
+    // built up while a lock fades in is closed in its first full frame, no
+    // faster than without the limit (leaving such legs alone instead undid
+    // most of the gain on subject 14: mean fastest joint 1.05 -> 1.09x).
     if (g.ankle_locked || g.toe_locked) continue;
     bool held = false;
     for (int j : {legs_[l].hip, legs_[l].knee, legs_[l].ankle}) {
@@ -378,10 +392,10 @@ void FootskateCleaner::CleanFrame(const Clip& raw, int f, Clip& out) {
 
   const int nl = std::min<int>(legs_.size(), kMaxLegs);
   LegGoal goals[kMaxLegs];
-  bool foot_slowed[kMaxLegs];
+  float foot_lag[kMaxLegs];
   for (int l = 0; l < nl; ++l) {
     goals[l] = GoalOf(l, f);
-    foot_slowed[l] = LimitFootTurn(l, f, goals[l]);
+    foot_lag[l] = LimitFootTurn(l, f, goals[l]);
     previous_raw_foot_[l] = global_[legs_[l].ankle];
     stats_.constrained_leg_frames += goals[l].constrained;
   }
@@ -396,8 +410,22 @@ void FootskateCleaner::CleanFrame(const Clip& raw, int f, Clip& out) {
     // A free foot rides with the moved root, a locked one stays; between,
     // in proportion to the lock's weight, so a lock fading in while the root
     // is moved for the other leg does not snap the foot back by the shift.
+    // Riding never takes a foot down: a root lowered to bring one lock
+    // within reach would push the other, swinging foot into the floor (2 cm
+    // below it on the 14.1 m line, the root 7.6 cm down), so a free foot
+    // keeps its height by IK, the knee bending more.
     for (int l = 0; l < nl; ++l) {
-      if (goals[l].constrained) goals[l].ankle = ShiftedAnkle(goals[l], shift);
+      LegGoal& g = goals[l];
+      if (g.constrained) {
+        g.ankle = ShiftedAnkle(g, shift);
+      } else if (shift.y < 0) {
+        const FootLeg& leg = legs_[l];
+        g.constrained = true;
+        g.weight = 0;
+        g.ankle = pos_[leg.ankle] - glm::vec3(0.0f, shift.y, 0.0f);
+        g.reach = std::max(max_reach_m_[l],
+                           glm::length(pos_[leg.ankle] - pos_[leg.hip]));
+      }
     }
     // Counted from a millimetre (the relaxing tail of a move is smaller).
     stats_.root_adjusted_frames += glm::length(shift) >= 1e-3f;
@@ -429,7 +457,10 @@ void FootskateCleaner::CleanFrame(const Clip& raw, int f, Clip& out) {
   bool slowed[kMaxLegs];
   LimitFadingSpeeds(raw, f, goals, nl, out, slowed);
   for (int l = 0; l < nl; ++l) {
-    stats_.speed_limited_leg_frames += foot_slowed[l] && !slowed[l];
+    if (foot_lag[l] < 0) continue;
+    stats_.speed_limited_leg_frames += !slowed[l];
+    stats_.max_speed_limited_lag_m =
+        std::max<double>(stats_.max_speed_limited_lag_m, foot_lag[l]);
   }
   out.root_positions.push_back(root);
   out.local_rotations.insert(out.local_rotations.end(), local_.begin(),

@@ -23,7 +23,9 @@
 //     with the knee min_knee_bend_rad from straight (or than the original
 //     pose reaches, if that is straighter), the root moves towards it by the
 //     excess (both legs, a few alternating projections): the limb never
-//     stretches and the knee never locks straight.
+//     stretches and the knee never locks straight. Free feet ride with the
+//     move except downwards (a lowered root would push a swinging foot into
+//     the floor): they keep their height, the knee bending more.
 //  4. Analytic two-bone IK (two_bone_ik.h) on hip-knee-ankle; the foot keeps
 //     its world orientation (times the toe correction of step 2).
 // A frame is final once the plants that can reach it — starting up to
@@ -79,7 +81,8 @@ struct FootskateStats {
   // Leg-frames with a lock weight above 0.
   int constrained_leg_frames = 0;
   // Largest distance from a constrained ankle to its IK target after the
-  // solve, metres (legs the speed limit slowed count below instead).
+  // solve, metres (a leg whose joints the speed limit slowed counts in
+  // max_speed_limited_lag_m instead; a slowed foot turn moves the target).
   double max_ankle_error_m = 0;
   // Largest distance from a point inside one of its plants (not fading) to
   // its lock, metres.
@@ -89,9 +92,10 @@ struct FootskateStats {
   // (metres).
   int root_adjusted_frames = 0;
   double max_root_shift_m = 0;
-  // Leg-frames whose hip, knee, ankle or foot turn the speed limit slowed
-  // (see FootskateCleaner), and the largest distance it left such an ankle
-  // from its (fading) target, metres.
+  // Leg-frames the speed limits slowed (see FootskateCleaner: the hip, knee
+  // or ankle of a leg without a full lock, or the turn of a foot one lock
+  // holds), and the largest distance they left an ankle from where it would
+  // have been, metres.
   int speed_limited_leg_frames = 0;
   double max_speed_limited_lag_m = 0;
   // Per joint: the largest rotation speed of the correction (cleaned local
@@ -111,11 +115,14 @@ class FootskateCleaner {
   // max(limit, their uncleaned speed at that frame) from the previous
   // cleaned frame, and catch up in later frames; and a foot not held by both
   // its locks (a heel lock fading under a toe lock, say) turns in the world
-  // at most max(its ankle's limit, its uncleaned turn), its ankle target
-  // following so that the fuller lock still holds exactly. A fading lock is a
-  // soft target, so its foot may lag it there (FootskateStats); without the
-  // limit a knee the lock held far from its own bend snaps back within the fade
-  // faster than the source ever turns it. The synthesis passes the fastest
+  // at most max(its ankle's limit, its uncleaned world turn) — the ankle's
+  // local limit used for the foot's world turn, a proxy — its ankle target
+  // following so that the fuller lock still holds exactly. A full lock is
+  // never slowed, so a lag built up while a lock fades in is closed in the
+  // lock's first full frame (no faster than without the limit). A fading lock
+  // is a soft target, so its foot may lag it there (FootskateStats); without
+  // the limit a knee the lock held far from its own bend snaps back within the
+  // fade faster than the source ever turns it. The synthesis passes the fastest
   // each joint turns in the source clips (SourceMotionStats): on five paths
   // on five graphs the p99 instead left fading feet up to 12 cm behind, the
   // fastest up to 4 cm.
@@ -167,8 +174,9 @@ class FootskateCleaner {
   // Slows the turn of a foot that is not held by both its locks so that its
   // world orientation turns at most max(the ankle's speed limit, its
   // uncleaned turn) from the previous cleaned frame, the ankle target
-  // following so that the fuller lock still holds. True when it did.
-  bool LimitFootTurn(int leg, int f, LegGoal& goal) const;
+  // following so that the fuller lock still holds. Returns how far the
+  // ankle target moved for it (metres), or -1 when the turn was not slowed.
+  float LimitFootTurn(int leg, int f, LegGoal& goal) const;
   // Moves a fading lock's ankle target inside the soft zone of its reach
   // (FootskateOptions::soft_reach_share).
   void SoftenReach(int leg, LegGoal& goal) const;
@@ -180,6 +188,9 @@ class FootskateCleaner {
   // stays, a free ankle's would move with the root, a fading one's in
   // between by (1 − weight).
   static glm::vec3 ShiftedAnkle(const LegGoal& g, const glm::vec3& shift);
+  // What of the root's move a foot goes along with: all of it but a move
+  // down.
+  static glm::vec3 Riding(const glm::vec3& shift);
   struct Offset {
     glm::vec3 d{0.0f};  // Σ w (target − raw), metres.
     float w = 0;        // Σ w, at most 1.

@@ -119,9 +119,10 @@ struct SynthesisMetrics {
   int ik_constrained_leg_frames = 0;
   double ik_max_ankle_error_m = 0;
   double ik_max_lock_error_m = 0;
-  // Leg-frames where no joint was let turn faster than its source fastest
-  // (the cleanup's speed limit on legs without a full lock), and the largest
-  // distance a slowed ankle lagged its fading target (metres).
+  // Leg-frames the cleanup's speed limits slowed (a hip, knee or ankle of a
+  // leg without a full lock held to its source fastest, or the turn of a
+  // foot one lock holds), and the largest distance they left an ankle from
+  // where it would have been (metres).
   int speed_limited_leg_frames = 0;
   double max_speed_limited_lag_m = 0;
   int root_adjusted_frames = 0;

@@ -285,6 +285,26 @@ TEST(FrameEncoderTest, SplitsChunksIntoMessages) {
   EXPECT_NEAR(last_progress, 0.8, 1e-12);
 }
 
+TEST(ProtoConvertTest, CarriesTheCleanupNumbers) {
+  SynthesisMetrics m;
+  m.cleanup = true;
+  m.ik_max_ankle_error_m = 0.0004;
+  m.root_adjusted_frames = 12;
+  m.max_root_shift_m = 0.05;
+  m.speed_limited_leg_frames = 7;
+  m.max_speed_limited_lag_m = 0.012;
+  m.max_rotation_speed_over_source_max = 0.93;
+  motiongraph::v1::Metrics out;
+  MetricsToProto(m, &out);
+  EXPECT_TRUE(out.cleanup());
+  EXPECT_DOUBLE_EQ(out.ik_max_error_m(), 0.0004);
+  EXPECT_EQ(out.root_adjusted_frames(), 12);
+  EXPECT_DOUBLE_EQ(out.max_root_shift_m(), 0.05);
+  EXPECT_EQ(out.speed_limited_leg_frames(), 7);
+  EXPECT_DOUBLE_EQ(out.max_speed_limited_lag_m(), 0.012);
+  EXPECT_DOUBLE_EQ(out.max_rotation_speed_over_source_max(), 0.93);
+}
+
 TEST(ProtoConvertTest, ThinsHeaderPathsToTenCentimetres) {
   ASSERT_OK_AND_ASSIGN(
       Path path,

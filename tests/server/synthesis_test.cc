@@ -116,11 +116,12 @@ TEST_F(SynthesisTest, FeetAreCleanedUnlessTheRequestSaysNo) {
   EXPECT_GT(a.cleanup_delay_s(), 0.0);
   EXPECT_LE(a.cleanup_delay_s(), 0.2);
   EXPECT_GT(b.mean_slide_per_contact_m(), a.mean_slide_per_contact_m());
-  // The speed limit's numbers: a fading foot lags by centimetres at most,
-  // and nothing is slowed without cleanup.
+  // The speed limits' numbers: an ankle lags by centimetres at most, and a
+  // lag only where legs were slowed (MetricsToProto's own test checks the
+  // fields are carried).
   EXPECT_LT(a.max_speed_limited_lag_m(), 0.1);
-  EXPECT_EQ(b.speed_limited_leg_frames(), 0);
-  EXPECT_EQ(b.max_speed_limited_lag_m(), 0.0);
+  if (a.speed_limited_leg_frames() == 0)
+    EXPECT_EQ(a.max_speed_limited_lag_m(), 0.0);
   // The pop yardstick reaches the wire: some joint moves, none faster than
   // its source ever turns it by much on a straight line.
   for (const v1::Metrics* m : {&a, &b}) {

@@ -1,9 +1,12 @@
 // Feet: the footskate cleaner puts a pulled-away planted foot back and leaves a
-// real walk almost unchanged; the synthesis pipeline streams cleaned motion
-// whose planted feet stay put (metrics, IK reach, path change, exported BVH
-// re-read); foot-slide metrics are exact on motion with a known slide; and
-// inertialized transitions play.
+// real walk almost unchanged; its speed limits keep fading locks and a foot
+// held by one lock from turning joints faster than the limit; the synthesis
+// pipeline streams cleaned motion whose planted feet stay put (metrics, IK
+// reach, path change, exported BVH re-read), adds no pops on a figure-eight
+// and keeps swinging feet out of the floor; foot-slide metrics are exact on
+// motion with a known slide; and inertialized transitions play.
 #include <cmath>
+#include <limits>
 
 #include "common/io/bvh_reader.h"
 #include "common/io/motion_io.h"
@@ -401,8 +404,9 @@ TEST(FootskateSynthesisTest, CleanupMovesTheRootSmoothlyAndAddsNoPops) {
 }
 
 TEST(FootskateSynthesisTest, AFigureEightOnTheWalksAddsNoPops) {
-  // Its walk lets locks fade out with the leg far from its own pose: without
-  // the cleanup's speed limit a hip then turns at 1.10 x its source fastest.
+  // On this graph its walk lets locks fade out with the leg far from its own
+  // pose: without the cleanup's speed limit a hip then turns at 1.10 x its
+  // source fastest.
   auto path = Path::FromPolyline(FigureEightPath(1.5), 0.01);
   ASSERT_OK(testing::ToStatus(path));
   const auto clean = SynthesizePath(Walks(), *path, SearchOptions{});
@@ -415,11 +419,54 @@ TEST(FootskateSynthesisTest, AFigureEightOnTheWalksAddsNoPops) {
       m.max_rotation_speed_over_source_max, m.fastest_joint,
       m.speed_limited_leg_frames, 100 * m.max_speed_limited_lag_m,
       1000 * m.ik_max_ankle_error_m, 100 * m.mean_slide_per_contact_m);
-  // At most as fast as the source ever turns it (the speed limit slows to
-  // exactly that, up to float rounding).
+  // At most as fast as the source ever turns it: where the limit acts it
+  // slows a joint to exactly that (up to float rounding); full locks, which
+  // it does not slow, stayed below it on this walk.
   EXPECT_LE(m.max_rotation_speed_over_source_max, 1.001);
   EXPECT_LT(m.ik_max_ankle_error_m, 1e-3);
   EXPECT_LE(m.mean_slide_per_contact_m, 0.001);
+}
+
+TEST(FootskateSynthesisTest, ALoweredRootKeepsTheSwingingFootOutOfTheFloor) {
+  // The cleanup lowers the root by centimetres to keep a planted foot within
+  // reach; the other foot, in the air, used to go down with it, into the
+  // floor (on a 24-walk graph: 2.3 cm below it on the 14.1 m line). Whatever
+  // the path, no ankle or toe may end up lower than the uncleaned motion's
+  // lowest, but for a few millimetres where a foot fading into its plant is
+  // drawn towards it (measured: at most 2 mm lower; 12 mm on the spiral
+  // before, when the swinging foot went down with the root).
+  const Skeleton& s = Walks().graph.skeleton();
+  auto lowest = [&](const Clip& clip) {
+    const auto pos = Positions(s, clip);
+    float low = std::numeric_limits<float>::infinity();
+    for (int f = 0; f < clip.num_frames(); ++f)
+      for (const ContactPoint& p : Walks().contacts.points())
+        low = std::min(low, pos[f * s.num_joints() + p.joint].y);
+    return low;
+  };
+  const std::vector<std::pair<const char*, std::vector<glm::dvec2>>> paths = {
+      {"line", LinePath(14.1)},
+      {"zigzag", ZigzagPath(2, 6, 3.14159265 / 3)},
+      {"figure-eight", FigureEightPath(1.5)},
+      {"spiral", SpiralPath(1.5, 4, 2)}};
+  for (const auto& [name, points] : paths) {
+    auto path = Path::FromPolyline(points, 0.01);
+    ASSERT_OK(testing::ToStatus(path));
+    SynthesisOptions off;
+    off.motion.cleanup = false;
+    const auto raw = SynthesizePath(Walks(), *path, SearchOptions{}, off);
+    const auto clean = SynthesizePath(Walks(), *path, SearchOptions{});
+    ASSERT_OK(testing::ToStatus(raw));
+    ASSERT_OK(testing::ToStatus(clean));
+    const float low_raw = lowest(raw->motion);
+    const float low_clean = lowest(clean->motion);
+    std::printf(
+        "[feet] %s: lowest ankle or toe %.1f cm uncleaned, %.1f cm cleaned; "
+        "root moved up to %.1f cm\n",
+        name, 100 * low_raw, 100 * low_clean,
+        100 * clean->metrics.max_root_shift_m);
+    EXPECT_GE(low_clean, low_raw - 0.005f) << name;
+  }
 }
 
 TEST(FootskateSynthesisTest, ExportedMotionHoldsTheCleanedFeet) {
