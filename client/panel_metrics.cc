@@ -14,6 +14,29 @@
 namespace motiongraph::client {
 namespace {
 
+// `value` in the current column, broken into lines at spaces only where it
+// is wider than the column (ImGui's own wrapping also breaks inside numbers,
+// after their '.'); a single word wider than the column stays whole.
+void WrappedValue(const std::string& value) {
+  const float width = ImGui::GetContentRegionAvail().x;
+  std::string line;
+  std::size_t start = 0;
+  while (start <= value.size()) {
+    std::size_t end = value.find(' ', start);
+    if (end == std::string::npos) end = value.size();
+    const std::string word = value.substr(start, end - start);
+    const std::string longer = line.empty() ? word : line + " " + word;
+    if (!line.empty() && ImGui::CalcTextSize(longer.c_str()).x > width) {
+      ImGui::TextUnformatted(line.c_str());
+      line = word;
+    } else {
+      line = longer;
+    }
+    start = end + 1;
+  }
+  ImGui::TextUnformatted(line.c_str());
+}
+
 void Row(const char* name, const std::string& value,
          const char* tooltip = nullptr) {
   ImGui::TableNextRow();
@@ -23,7 +46,10 @@ void Row(const char* name, const std::string& value,
     ImGui::SetTooltip("%s", tooltip);
   ImGui::TableNextColumn();
   ImGui::PushFont(MonoFont());
-  ImGui::TextUnformatted(value.c_str());
+  // A value longer than the column wraps onto the next line instead of
+  // running past the overlay's edge (the cleanup and transition rows did at
+  // the default width).
+  WrappedValue(value);
   ImGui::PopFont();
 }
 
@@ -58,12 +84,12 @@ void ServerMetrics(const v1::StreamSummary& summary, bool random_walk) {
         "Footskate cleanup: largest IK target error, largest root move, CPU "
         "per second of motion");
     Row("Speed limit",
-        absl::StrFormat("%d leg-frames, foot lag %.1f cm",
+        absl::StrFormat("%d leg-frames, lag %.1f cm",
                         m.speed_limited_leg_frames(),
                         100.0 * m.max_speed_limited_lag_m()),
-        "Leg-frames the cleanup slowed so that no leg joint turned faster "
-        "than the source ever turns it, and how far a fading foot lagged its "
-        "target meanwhile");
+        "Leg-frames the cleanup slowed (leg joints without a full lock held "
+        "to their fastest in the source; a foot held by one lock turning no "
+        "faster), and how far an ankle lagged meanwhile");
   } else {
     Row("Cleanup", "off");
   }
