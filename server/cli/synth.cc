@@ -188,7 +188,9 @@ void RegisterSynth(CLI::App& app, Runner& run) {
       "Synthesise motion following a path. Exit code: 0 the walk followed the "
       "path to its end, 3 it could not follow (strayed beyond "
       "--follow-tolerance), 4 it stopped at the motion cap, 5 it circled the "
-      "end without reaching it, 1 an error, 2 a bad command line");
+      "end without reaching it, 1 an error (a missing or unreadable file), 2 "
+      "invalid input (a bad command line, an option out of range, a file whose "
+      "contents are invalid)");
   cmd->add_option("--graph", args->graph, "Graph file (.mgraph)")->required();
   AddPathOptions(cmd, args->path);
   AddSearchFlags(cmd, args->search, args->synthesis);
