@@ -234,6 +234,27 @@ std::string NoClipsMessage(std::span<const std::string> paths,
 
 }  // namespace
 
+absl::Status CheckGlob(absl::string_view p) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p[i] == '\\') {
+      ++i;
+      continue;
+    }
+    if (p[i] != '[') continue;
+    std::size_t j = i + 1;
+    if (j < p.size() && (p[j] == '!' || p[j] == '^')) ++j;
+    if (j < p.size() && p[j] == ']') ++j;  // A member, not the end.
+    while (j < p.size() && p[j] != ']') ++j;
+    if (j == p.size()) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "clip pattern '", p, "': the '[' at character ", i + 1,
+          " has no closing ']'"));
+    }
+    i = j;
+  }
+  return absl::OkStatus();
+}
+
 bool GlobMatch(absl::string_view pattern, absl::string_view name) {
   if (pattern == name || GlobOne(pattern, name)) return true;
   // Alternatives at commas that no '\' escapes.
@@ -273,6 +294,8 @@ absl::StatusOr<MocapCollection> LoadMocap(std::span<const std::string> paths,
   bool literal = false;
   for (const std::string& f : files)
     literal |= !options.clip_glob.empty() && Stem(f) == options.clip_glob;
+  if (!options.clip_glob.empty() && !literal)
+    MG_RETURN_IF_ERROR(CheckGlob(options.clip_glob));
   std::vector<std::string> motion_names;
   for (const std::string& f : files) {
     const std::string ext = LowerExtension(f);

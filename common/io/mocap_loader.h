@@ -115,6 +115,12 @@ absl::StatusOr<MocapCollection> LoadMocap(std::span<const std::string> paths,
 // Shell-style glob match of a whole name (see MocapLoadOptions::clip_glob).
 bool GlobMatch(absl::string_view pattern, absl::string_view name);
 
+// InvalidArgument naming the position of a '[' that no ']' closes (a ']'
+// right after '[' or '[!' is a member, as in the shell): GlobMatch would
+// read such a set to the pattern's end, so '16_1[1-9' would select what
+// '16_1[1-9]' does.
+absl::Status CheckGlob(absl::string_view pattern);
+
 // $MOTIONGRAPH_DATA if set and non-empty, else the compiled-in default.
 std::string MocapDataDirectory();
 

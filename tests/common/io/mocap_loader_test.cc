@@ -27,6 +27,22 @@ TEST(GlobMatchTest, Patterns) {
   EXPECT_FALSE(GlobMatch("a*b*c", "axxbyy"));
 }
 
+TEST(GlobMatchTest, AnUnclosedSetIsAnErrorNamingWhere) {
+  EXPECT_OK(CheckGlob("16_1[1-9]"));
+  EXPECT_OK(CheckGlob("16_[]x]5"));  // ']' first in a set is a member.
+  EXPECT_OK(CheckGlob("16_\\[1"));    // An escaped '[' is a literal.
+  const absl::Status s = CheckGlob("16_1[1-9");
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(s.message()),
+              ::testing::HasSubstr("'[' at character 5 has no closing ']'"));
+  // The loader refuses it rather than reading it as '16_1[1-9]'.
+  MocapLoadOptions o;
+  o.clip_glob = "16_1[1-9";
+  const std::vector<std::string> paths = {testing::DataDir() + "/16"};
+  EXPECT_EQ(LoadMocap(paths, o).status().code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
 TEST(GlobMatchTest, NamesWithCommasAndEscapes) {
   // A name that equals the whole glob matches, commas and all; '\,' is a
   // literal comma inside one alternative; '\*' a literal star.
