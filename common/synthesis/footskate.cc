@@ -445,7 +445,11 @@ void FootskateCleaner::CleanFrame(const Clip& raw, int f, Clip& out) {
       bend_local_[l] = glm::inverse(global_[leg.knee]) * glm::normalize(n);
     }
     LegGoal& g = goals[l];
-    if (!g.constrained) continue;
+    if (!g.constrained) {
+      // Where the free ankle is (the speed limit's lag is measured to it).
+      g.ankle = pos_[leg.ankle];
+      continue;
+    }
     SoftenReach(l, g);
     const TwoBoneIkSolution s =
         SolveTwoBoneIk(pos_[leg.hip], pos_[leg.knee], pos_[leg.ankle], g.ankle,
@@ -471,7 +475,7 @@ void FootskateCleaner::CleanFrame(const Clip& raw, int f, Clip& out) {
   for (int l = 0; l < nl; ++l) previous_foot_[l] = global_[legs_[l].ankle];
   for (int l = 0; l < nl; ++l) {
     const LegGoal& g = goals[l];
-    if (!g.constrained) continue;
+    if (!g.constrained && !slowed[l]) continue;
     const FootLeg& leg = legs_[l];
     double& worst =
         slowed[l] ? stats_.max_speed_limited_lag_m : stats_.max_ankle_error_m;

@@ -163,6 +163,8 @@ void AddSmoothnessNumbers(const MotionGraph& g, const Clip& motion,
     }
   }
   if (counted > 0) m.rotation_spike_share = double(spikes) / counted;
+  if (m.fastest_joint >= 0)
+    m.fastest_joint_name = std::string(g.skeleton().names()[m.fastest_joint]);
   for (float v : jumps)
     m.max_transition_jump_rad_s =
         std::max<double>(m.max_transition_jump_rad_s, v);
@@ -226,6 +228,7 @@ std::string MetricsToJson(const SynthesisMetrics& m, bool pretty) {
   w.Key("max_rotation_speed_over_source_max")
       .Number(m.max_rotation_speed_over_source_max);
   w.Key("fastest_joint").Int(m.fastest_joint);
+  w.Key("fastest_joint_name").String(m.fastest_joint_name);
   w.Key("transition_blend").String(m.transition_blend);
   w.Key("max_transition_jump_rad_s").Number(m.max_transition_jump_rad_s);
   w.Key("transition_jump_p99_rad_s").Number(m.transition_jump_p99_rad_s);

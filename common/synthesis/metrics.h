@@ -103,10 +103,12 @@ struct SynthesisMetrics {
   // The share of the source clips' own joint-frames above their p99 (about
   // 1%), and the largest rotation speed over that joint's fastest in the
   // source (above 1: a joint turns faster than the database ever does, a
-  // pop) with the joint (-1 without source statistics).
+  // pop) with the joint: its index in the skeleton (end sites counted; -1
+  // without source statistics) and its name.
   double source_rotation_spike_share = 0;
   double max_rotation_speed_over_source_max = 0;
   int fastest_joint = -1;
+  std::string fastest_joint_name;
   // Velocity jumps in and next to transitions, and the source's 99th
   // percentile (rad/s).
   double max_transition_jump_rad_s = 0;
