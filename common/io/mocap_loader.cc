@@ -185,8 +185,10 @@ class Loader {
           GuessLengthUnit(std::max(size.stature, size.extent_horizontal));
       bvh.metres_per_unit = guess.metres_per_unit;
       units = guess.plausible
-                  ? absl::StrFormat("%s (guessed from a %.2f m figure)",
-                                    guess.unit_name, guess.stature_m)
+                  ? absl::StrFormat(
+                        "%s (guessed: in them %s's figure is %.2f m tall)",
+                        guess.unit_name, fs::path(path).filename().string(),
+                        guess.stature_m)
                   : absl::StrFormat(
                         "centimetres (no common unit makes its %.4g-unit "
                         "figure 1.0-2.5 m tall)",
@@ -246,9 +248,9 @@ absl::Status CheckGlob(absl::string_view p) {
     if (j < p.size() && p[j] == ']') ++j;  // A member, not the end.
     while (j < p.size() && p[j] != ']') ++j;
     if (j == p.size()) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "clip pattern '", p, "': the '[' at character ", i + 1,
-          " has no closing ']'"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("clip pattern '", p, "': the '[' at character ", i + 1,
+                       " has no closing ']'"));
     }
     i = j;
   }
