@@ -129,6 +129,52 @@ def circle_path(radius_m, points_per_metre=20.0):
     return points
 
 
+def read_path_file(path):
+    """Points (x, z) in metres and per-segment labels (or []) from a path file
+    in the formats `motiongraph synth --path` reads: JSON {"points": [[x, z],
+    ...], "labels": [...]} or a bare [[x, z], ...]; CSV one "x,z" (or
+    "x,z,label") per line with an optional "x,z" header. The server checks the
+    numbers (a NaN is INVALID_ARGUMENT naming the point); this only parses."""
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    labels = []
+    if path.lower().endswith(".json"):
+        try:
+            doc = json.loads(text)
+        except ValueError as e:
+            raise RuntimeError("%s: not JSON: %s" % (path, e))
+        if isinstance(doc, dict):
+            points, labels = doc.get("points"), doc.get("labels", [])
+        else:
+            points = doc
+        if not isinstance(points, list):
+            raise RuntimeError('%s: expected {"points": [[x, z], ...]} or [[x, z], ...]' % path)
+        out = []
+        for i, p in enumerate(points):
+            if not (isinstance(p, list) and len(p) == 2
+                    and all(isinstance(v, (int, float)) for v in p)):
+                raise RuntimeError("%s: points[%d]: expected [x, z] numbers, got %r"
+                                   % (path, i, p))
+            out.append((float(p[0]), float(p[1])))
+        return out, [str(l) for l in labels]
+    out = []
+    for n, line in enumerate(text.splitlines(), 1):
+        fields = [f.strip() for f in line.split(",")]
+        if not line.strip() or (n == 1 and fields[:2] == ["x", "z"]):
+            continue
+        if len(fields) not in (2, 3):
+            raise RuntimeError('%s:%d: expected "x,z" or "x,z,label", got %d field(s)'
+                               % (path, n, len(fields)))
+        try:
+            out.append((float(fields[0]), float(fields[1])))
+        except ValueError:
+            raise RuntimeError("%s:%d: expected numbers, got %r" % (path, n, line))
+        if len(fields) == 3:
+            labels.append(fields[2])
+    # A CSV label is per point; the segment from point i takes point i's.
+    return out, labels[:max(0, len(out) - 1)] if len(labels) == len(out) else labels
+
+
 # --------------------------------------------------------------- streaming
 
 
@@ -239,7 +285,7 @@ def write_json(path, header, frames, summary):
         "joints": [j.name for j in header.skeleton.joints],
         "root_positions_m": [list(f.root_position_m) for f in frames],
         "local_rotations_wxyz": [list(f.local_rotations_wxyz) for f in frames],
-        "frames": summary.frames,
+        "frames": summary.frames if summary is not None else len(frames),
     }
     with open(path, "w") as f:
         json.dump(doc, f)
@@ -318,6 +364,10 @@ def report(header, frames, summary, timing):
     print("  transitions %s: largest velocity jump %.2f rad/s (source p99 %.2f)"
           % (pb.TransitionBlend.Name(m.transition_blend)[len("TRANSITION_BLEND_"):].lower(),
              m.max_transition_jump_rad_s, m.source_jump_p99_rad_s))
+    if m.max_rotation_speed_over_source_max > 0:
+        print("  fastest joint %.2fx its fastest in the source (above 1: a pop); "
+              "rotation speed up to %.2fx the source p99"
+              % (m.max_rotation_speed_over_source_max, m.max_rotation_speed_ratio))
     name = outcome_name(summary)
     line = "  outcome: %s" % name[len("OUTCOME_"):].lower()
     if name not in FOLLOWED:
@@ -346,10 +396,11 @@ def motion_options(args):
     return {"cleanup": not args.no_cleanup, "transition_blend": blend}
 
 
-def cmd_circle(args, stub):
+def follow(args, stub, points):
+    """Synthesize along `points`; saves and reports like every path verb."""
     request = pb.SynthesizeRequest(graph=first_graph(args, stub), client_tag="python-example",
                                    **motion_options(args))
-    for x, z in circle_path(args.radius):
+    for x, z in points:
         request.path.add(x_m=x, z_m=z)
     request.search.labels.extend(l for l in args.labels.split(",") if l)
     stream = stub.Synthesize(request, metadata=metadata(args), timeout=args.timeout)
@@ -358,6 +409,19 @@ def cmd_circle(args, stub):
         raise RuntimeError("summary says %d frames, got %d" % (summary.frames, len(frames)))
     save(args, header, frames, summary)
     return report(header, frames, summary, timing)
+
+
+def cmd_circle(args, stub):
+    return follow(args, stub, circle_path(args.radius))
+
+
+def cmd_path(args, stub):
+    points, labels = read_path_file(args.file)
+    if labels:
+        print("motiongraph_client: %s: its per-segment labels are not sent (Synthesize takes "
+              "no path labels; motiongraph synth --path uses them)" % args.file,
+              file=sys.stderr)
+    return follow(args, stub, points)
 
 
 def cmd_random(args, stub):
@@ -481,7 +545,12 @@ def steer_responses(fps, headings, positions, chunks, inputs):
         if abs(v_now - v_before) >= 0.3 and b > a:
             settled = sum(speed[a:b]) / (b - a)
             change = settled - speed[f0]
+            entry["requested_speed_m_s"] = v_now
             entry["settled_speed_m_s"] = settled
+            # The time below is to 90% of where the speed settled; it answers
+            # the input only if that is near what was asked (a stop on a graph
+            # without standing motion settles at its slowest walk).
+            entry["reached_requested"] = abs(settled - v_now) <= max(0.25, 0.2 * v_now)
             entry["speed_90pct_s"] = None
             for f in range(f0, b):
                 if (speed[f] - speed[f0]) * (1 if change >= 0 else -1) >= 0.9 * abs(change):
@@ -534,6 +603,7 @@ def cmd_steer(args, stub):
                 return
 
     header, summary, frames, chunks, late = None, None, [], [], 0
+    error = None
     try:
         for message in stub.Steer(requests(), metadata=metadata(args),
                                   timeout=duration_s + args.timeout):
@@ -557,8 +627,20 @@ def cmd_steer(args, stub):
             elif kind == "summary":
                 summary = message.summary
                 summary_seen.set()
+    except grpc.RpcError as e:
+        # After its summary the session is complete (a draining server ends it
+        # and then closes the call); before it, keep what arrived.
+        if summary is None:
+            error = e
     finally:
         finished.set()
+    if error is not None:
+        if header is not None and frames:
+            save(args, header, frames, None)
+            if args.out:
+                print("motiongraph_client: the session ended early; wrote the %d frames "
+                      "that arrived to %s" % (len(frames), args.out), file=sys.stderr)
+        raise error
     if header is None or summary is None:
         raise RuntimeError("the stream ended without a header or summary")
     fps = header.frame_rate_hz
@@ -570,7 +652,9 @@ def cmd_steer(args, stub):
         positions.append((fr.root_position_m[0], fr.root_position_m[2]))
     responses = steer_responses(fps, headings, positions, chunks, inputs)
     turns = [e["turn_10deg_s"] for e in responses if e.get("turn_10deg_s") is not None]
-    speeds = [e["speed_90pct_s"] for e in responses if e.get("speed_90pct_s") is not None]
+    speeds = [e["speed_90pct_s"] for e in responses
+              if e.get("speed_90pct_s") is not None and e.get("reached_requested")]
+    missed = [e for e in responses if "reached_requested" in e and not e["reached_requested"]]
     st = summary.steer
     print("%s: %d frames (%.1f s at %.0f Hz), %d inputs, planner %s, ended: %s"
           % (header.graph, len(frames), len(frames) / fps, fps, st.inputs, st.planner,
@@ -581,6 +665,9 @@ def cmd_steer(args, stub):
     print("  speed 90%%: %d of %d speed changes, p50 %s s, p95 %s s"
           % (len(speeds), sum(1 for e in responses if "speed_90pct_s" in e),
              _fmt(_percentile(speeds, 50)), _fmt(_percentile(speeds, 95))))
+    for e in missed:
+        print("  speed change at t = %.2f s NOT reached: asked %.2f m/s, settled at %.2f m/s"
+              % (e["t"], e["requested_speed_m_s"], e["settled_speed_m_s"]))
     print("  server: %.2f ms CPU per s of motion, %d late frames; here: %d frames "
           "arrived > 50 ms after their display time"
           % (1000 * st.cpu_s_per_motion_s, st.late_frames, late))
@@ -617,7 +704,10 @@ def cmd_health(args, channel):
     stub = health_pb2_grpc.HealthStub(channel)
     response = stub.Check(health_pb2.HealthCheckRequest(service=args.service),
                           timeout=args.timeout)
-    print(health_pb2.HealthCheckResponse.ServingStatus.Name(response.status))
+    name = health_pb2.HealthCheckResponse.ServingStatus.Name(response.status)
+    print(name)
+    # A script can test the exit code: 0 only when the service is serving.
+    return 0 if name == "SERVING" else 1
 
 
 def add_motion_flags(p):
@@ -648,6 +738,14 @@ def main():
     p.add_argument("--labels", default="", help="motion kinds to use, e.g. walk (see list)")
     p.add_argument("--out", default="", help="OUT.bvh or OUT.json")
     add_motion_flags(p)
+    p = verbs.add_parser("path", help="Follow your own path from a file (JSON or CSV, as "
+                         "motiongraph synth --path reads); write BVH or JSON. Exit codes as "
+                         "for circle")
+    p.add_argument("file", help='path.json ({"points": [[x, z], ...]}) or path.csv (x,z lines)')
+    p.add_argument("--graph", default="", help=graph_help)
+    p.add_argument("--labels", default="", help="motion kinds to use, e.g. walk (see list)")
+    p.add_argument("--out", default="", help="OUT.bvh or OUT.json")
+    add_motion_flags(p)
     p = verbs.add_parser("random", help="Seeded random walk; write BVH or JSON")
     p.add_argument("--graph", default="", help=graph_help)
     p.add_argument("--seconds", type=float, default=10.0)
@@ -669,16 +767,20 @@ def main():
     channel = connect(args)
     try:
         if args.verb == "health":
-            cmd_health(args, channel)
-            return 0
+            return cmd_health(args, channel)
         stub = pb_grpc.MotionGraphServiceStub(channel)
         code = {"list": cmd_list, "skeleton": cmd_skeleton, "circle": cmd_circle,
-                "random": cmd_random, "steer": cmd_steer, "stats": cmd_stats}[args.verb](args, stub)
+                "path": cmd_path, "random": cmd_random, "steer": cmd_steer,
+                "stats": cmd_stats}[args.verb](args, stub)
     except grpc.RpcError as e:
         print("motiongraph_client: %s: %s" % (e.code().name, e.details()), file=sys.stderr)
         return 1
     except RuntimeError as e:
         print("motiongraph_client: %s" % e, file=sys.stderr)
+        return 1
+    except OSError as e:
+        print("motiongraph_client: %s: %s" % (e.filename or "", e.strerror or e),
+              file=sys.stderr)
         return 1
     finally:
         channel.close()

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "absl/strings/str_cat.h"
+#include "common/base/file_io.h"
 #include "common/io/bvh_reader.h"
 #include "common/motion/kinematics.h"
 #include "tests/server/server_fixture.h"
@@ -106,6 +107,39 @@ TEST_F(ScriptedClientTest, PythonClientListsAndWritesACircleBvh) {
   std::cout << "[server] python BVH vs server global positions: " << r.frames
             << " frames, largest difference " << worst << " m\n";
   EXPECT_LT(worst, 1e-3f);
+}
+
+// Your own path from a file, JSON or CSV as `motiongraph synth` reads them:
+// the same walk either way; a NaN is the server's INVALID_ARGUMENT naming the
+// point, and a file that is not there a clear error, both exit 1.
+TEST_F(ScriptedClientTest, PythonClientFollowsAPathFileOfYourOwn) {
+  StartDefaultServer();
+  ScratchDir dir("python-path");
+  ASSERT_OK(WriteFileAtomically(dir.File("l.json"),
+                                "{\"points\": [[0, 0], [0, 3], [2, 3]]}"));
+  ASSERT_OK(WriteFileAtomically(dir.File("l.csv"), "x,z\n0,0\n0,3\n2,3\n"));
+  ASSERT_OK(WriteFileAtomically(dir.File("nan.csv"), "0,0\n0,nan\n1,2\n"));
+  const CommandResult json =
+      Python("path " + dir.File("l.json") + " --out " + dir.File("l.bvh"));
+  ASSERT_EQ(json.exit_code, 0) << json.output;
+  EXPECT_THAT(json.output, ::testing::HasSubstr("outcome: reached_end"));
+  EXPECT_THAT(json.output, ::testing::HasSubstr("fastest joint"));
+  ASSERT_OK_AND_ASSIGN(BvhData bvh, ReadBvhFile(dir.File("l.bvh")));
+  const CommandResult csv = Python("path " + dir.File("l.csv"));
+  ASSERT_EQ(csv.exit_code, 0) << csv.output;
+  // The same frames from the same points.
+  const std::string frames =
+      absl::StrCat(": ", bvh.clip.num_frames(), " frames");
+  EXPECT_THAT(csv.output, ::testing::HasSubstr(frames));
+  const CommandResult nan = Python("path " + dir.File("nan.csv"));
+  EXPECT_EQ(nan.exit_code, 1);
+  EXPECT_THAT(nan.output, ::testing::HasSubstr(
+                              "INVALID_ARGUMENT: path[1].z_m is not finite"));
+  const CommandResult missing = Python("path " + dir.File("missing.json"));
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_THAT(missing.output, ::testing::HasSubstr("missing.json"));
+  EXPECT_THAT(missing.output,
+              ::testing::Not(::testing::HasSubstr("Traceback")));
 }
 
 // The container image's HEALTHCHECK command: exit 0 SERVING, 2 when nothing
