@@ -246,7 +246,8 @@ absl::StatusOr<MotionGraph> BuildOrLoadCached(const GraphLoadOptions& o,
 void RecordFailure(const GraphLoadOptions& o, GraphRegistry& registry,
                    std::string name, std::string origin, absl::Status error) {
   Log(o, absl::StrCat("graph ", name, ": FAILED (", origin,
-                      "): ", error.ToString(), "; serving the others"));
+                      "): ", error.ToString(),
+                      "; it is not served (any others load as usual)"));
   registry.AddFailure(
       FailedGraph{std::move(name), std::move(origin), std::move(error)});
 }
