@@ -144,6 +144,11 @@ def read_path_file(path):
         except ValueError as e:
             raise RuntimeError("%s: not JSON: %s" % (path, e))
         if isinstance(doc, dict):
+            unknown = sorted(set(doc) - {"points", "labels", "spacing_m"})
+            if unknown:
+                # As motiongraph synth: a typo must not be silently ignored.
+                raise RuntimeError('%s: unknown key "%s", expected "points", "labels" or '
+                                   '"spacing_m"' % (path, unknown[0]))
             points, labels = doc.get("points"), doc.get("labels", [])
         else:
             points = doc
@@ -158,10 +163,16 @@ def read_path_file(path):
             out.append((float(p[0]), float(p[1])))
         return out, [str(l) for l in labels]
     out = []
+    header_possible = True
     for n, line in enumerate(text.splitlines(), 1):
         fields = [f.strip() for f in line.split(",")]
-        if not line.strip() or (n == 1 and fields[:2] == ["x", "z"]):
+        if not line.strip():
             continue
+        if header_possible and [f.lower() for f in fields[:2]] == ["x", "z"] \
+                and (len(fields) == 2 or fields[2].lower() == "label"):
+            header_possible = False
+            continue
+        header_possible = False
         if len(fields) not in (2, 3):
             raise RuntimeError('%s:%d: expected "x,z" or "x,z,label", got %d field(s)'
                                % (path, n, len(fields)))
@@ -169,10 +180,10 @@ def read_path_file(path):
             out.append((float(fields[0]), float(fields[1])))
         except ValueError:
             raise RuntimeError("%s:%d: expected numbers, got %r" % (path, n, line))
-        if len(fields) == 3:
+        # A label names the segment ending at its row.
+        if len(fields) == 3 and fields[2] and len(out) > 1:
             labels.append(fields[2])
-    # A CSV label is per point; the segment from point i takes point i's.
-    return out, labels[:max(0, len(out) - 1)] if len(labels) == len(out) else labels
+    return out, labels
 
 
 # --------------------------------------------------------------- streaming
