@@ -129,42 +129,52 @@ def circle_path(radius_m, points_per_metre=20.0):
     return points
 
 
+class InvalidInput(RuntimeError):
+    """A file whose contents are invalid: exit code 2, as motiongraph synth."""
+
+
 def read_path_file(path):
     """Points (x, z) in metres and per-segment labels (or []) from a path file
     in the formats `motiongraph synth --path` reads: JSON {"points": [[x, z],
     ...], "labels": [...]} or a bare [[x, z], ...]; CSV one "x,z" (or
     "x,z,label") per line with an optional "x,z" header. The server checks the
     numbers (a NaN is INVALID_ARGUMENT naming the point); this only parses."""
-    with open(path, encoding="utf-8") as f:
-        text = f.read()
+    try:
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+    except UnicodeDecodeError as e:
+        raise InvalidInput("%s: not UTF-8 text (%s)" % (path, e.reason))
     labels = []
     if path.lower().endswith(".json"):
         try:
             doc = json.loads(text)
         except ValueError as e:
-            raise RuntimeError("%s: not JSON: %s" % (path, e))
+            raise InvalidInput("%s: not JSON: %s" % (path, e))
         if isinstance(doc, dict):
             unknown = sorted(set(doc) - {"points", "labels", "spacing_m"})
             if unknown:
                 # As motiongraph synth: a typo must not be silently ignored.
-                raise RuntimeError('%s: unknown key "%s", expected "points", "labels" or '
+                raise InvalidInput('%s: unknown key "%s", expected "points", "labels" or '
                                    '"spacing_m"' % (path, unknown[0]))
             points, labels = doc.get("points"), doc.get("labels", [])
         else:
             points = doc
         if not isinstance(points, list):
-            raise RuntimeError('%s: expected {"points": [[x, z], ...]} or [[x, z], ...]' % path)
+            raise InvalidInput('%s: expected {"points": [[x, z], ...]} or [[x, z], ...]' % path)
         out = []
         for i, p in enumerate(points):
             if not (isinstance(p, list) and len(p) == 2
                     and all(isinstance(v, (int, float)) for v in p)):
-                raise RuntimeError("%s: points[%d]: expected [x, z] numbers, got %r"
+                raise InvalidInput("%s: points[%d]: expected [x, z] numbers, got %r"
                                    % (path, i, p))
             out.append((float(p[0]), float(p[1])))
+        if not isinstance(labels, list):
+            raise InvalidInput('%s: "labels" must be a list, one per segment' % path)
         return out, [str(l) for l in labels]
     out = []
     header_possible = True
     for n, line in enumerate(text.splitlines(), 1):
+        line = line.split("#", 1)[0]  # A comment runs to the line's end.
         fields = [f.strip() for f in line.split(",")]
         if not line.strip():
             continue
@@ -174,12 +184,12 @@ def read_path_file(path):
             continue
         header_possible = False
         if len(fields) not in (2, 3):
-            raise RuntimeError('%s:%d: expected "x,z" or "x,z,label", got %d field(s)'
+            raise InvalidInput('%s:%d: expected "x,z" or "x,z,label", got %d field(s)'
                                % (path, n, len(fields)))
         try:
             out.append((float(fields[0]), float(fields[1])))
         except ValueError:
-            raise RuntimeError("%s:%d: expected numbers, got %r" % (path, n, line))
+            raise InvalidInput("%s:%d: expected numbers, got %r" % (path, n, line))
         # A label names the segment ending at its row.
         if len(fields) == 3 and fields[2] and len(out) > 1:
             labels.append(fields[2])
@@ -785,13 +795,17 @@ def main():
                 "stats": cmd_stats}[args.verb](args, stub)
     except grpc.RpcError as e:
         print("motiongraph_client: %s: %s" % (e.code().name, e.details()), file=sys.stderr)
-        return 1
+        # As motiongraph synth: invalid input 2, any other error 1.
+        return 2 if e.code() == grpc.StatusCode.INVALID_ARGUMENT else 1
+    except InvalidInput as e:
+        print("motiongraph_client: %s" % e, file=sys.stderr)
+        return 2
     except RuntimeError as e:
         print("motiongraph_client: %s" % e, file=sys.stderr)
         return 1
     except OSError as e:
-        print("motiongraph_client: %s: %s" % (e.filename or "", e.strerror or e),
-              file=sys.stderr)
+        print("motiongraph_client: %s" % ("%s: %s" % (e.filename, e.strerror)
+                                           if e.filename else e), file=sys.stderr)
         return 1
     finally:
         channel.close()

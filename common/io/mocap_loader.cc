@@ -237,17 +237,36 @@ std::string NoClipsMessage(std::span<const std::string> paths,
 }  // namespace
 
 absl::Status CheckGlob(absl::string_view p) {
+  // GlobMatch splits alternatives at every comma no backslash escapes, sets
+  // included: a set must close before its alternative ends.
+  auto alternative_end = [&](std::size_t from) {
+    for (std::size_t k = from; k < p.size(); ++k) {
+      if (p[k] == '\\') {
+        ++k;
+      } else if (p[k] == ',') {
+        return k;
+      }
+    }
+    return p.size();
+  };
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p[i] == '\\') {
       ++i;
       continue;
     }
     if (p[i] != '[') continue;
+    const std::size_t end = alternative_end(i);
     std::size_t j = i + 1;
-    if (j < p.size() && (p[j] == '!' || p[j] == '^')) ++j;
-    if (j < p.size() && p[j] == ']') ++j;  // A member, not the end.
-    while (j < p.size() && p[j] != ']') ++j;
-    if (j == p.size()) {
+    if (j < end && (p[j] == '!' || p[j] == '^')) ++j;
+    if (j < end && p[j] == ']') ++j;  // A member, not the end.
+    while (j < end && p[j] != ']') ++j;
+    if (j == end && end < p.size()) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "clip pattern '", p, "': the ',' at character ", end + 1,
+          " separates alternatives, so the '[' at character ", i + 1,
+          " is not closed: a set lists its members without commas ('[12]')"));
+    }
+    if (j == end) {
       return absl::InvalidArgumentError(
           absl::StrCat("clip pattern '", p, "': the '[' at character ", i + 1,
                        " has no closing ']'"));

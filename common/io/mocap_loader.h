@@ -54,7 +54,8 @@ struct LoadedSkeleton {
   std::string path;
   std::shared_ptr<const Skeleton> skeleton;
   // How its length unit was set: "ASF :units (0.05644 m per unit)",
-  // "centimetres (guessed from a 1.74 m figure)", "centimetres (--bvh-scale)".
+  // "centimetres (guessed: in them 16_15.bvh's figure is 1.74 m tall)",
+  // "centimetres (--bvh-scale)".
   std::string units;
 };
 
@@ -115,10 +116,11 @@ absl::StatusOr<MocapCollection> LoadMocap(std::span<const std::string> paths,
 // Shell-style glob match of a whole name (see MocapLoadOptions::clip_glob).
 bool GlobMatch(absl::string_view pattern, absl::string_view name);
 
-// InvalidArgument naming the position of a '[' that no ']' closes (a ']'
-// right after '[' or '[!' is a member, as in the shell): GlobMatch would
-// read such a set to the pattern's end, so '16_1[1-9' would select what
-// '16_1[1-9]' does.
+// InvalidArgument naming the position of a '[' that no ']' closes within its
+// comma-separated alternative (a ']' right after '[' or '[!' is a member, as
+// in the shell): GlobMatch would read such a set to the alternative's end,
+// so '16_1[1-9' would select what '16_1[1-9]' does, and '16_[1,2]5' would
+// hold the alternatives '16_[1' and '2]5'.
 absl::Status CheckGlob(absl::string_view pattern);
 
 // $MOTIONGRAPH_DATA if set and non-empty, else the compiled-in default.

@@ -109,15 +109,17 @@ TEST_F(ScriptedClientTest, PythonClientListsAndWritesACircleBvh) {
   EXPECT_LT(worst, 1e-3f);
 }
 
-// Your own path from a file, JSON or CSV as `motiongraph synth` reads them:
-// the same walk either way; a NaN is the server's INVALID_ARGUMENT naming the
-// point, and a file that is not there a clear error, both exit 1.
+// Your own path from a file, JSON or CSV (comments and all) as `motiongraph
+// synth` reads them: the same walk either way; a NaN is the server's
+// INVALID_ARGUMENT naming the point (exit 2, invalid input), a file that is
+// not there a clear error (exit 1).
 TEST_F(ScriptedClientTest, PythonClientFollowsAPathFileOfYourOwn) {
   StartDefaultServer();
   ScratchDir dir("python-path");
   ASSERT_OK(WriteFileAtomically(dir.File("l.json"),
                                 "{\"points\": [[0, 0], [0, 3], [2, 3]]}"));
-  ASSERT_OK(WriteFileAtomically(dir.File("l.csv"), "x,z\n0,0\n0,3\n2,3\n"));
+  ASSERT_OK(WriteFileAtomically(dir.File("l.csv"),
+                                "x,z\n0,0  # the start\n0,3\n2,3\n"));
   ASSERT_OK(WriteFileAtomically(dir.File("nan.csv"), "0,0\n0,nan\n1,2\n"));
   const CommandResult json =
       Python("path " + dir.File("l.json") + " --out " + dir.File("l.bvh"));
@@ -132,7 +134,7 @@ TEST_F(ScriptedClientTest, PythonClientFollowsAPathFileOfYourOwn) {
       absl::StrCat(": ", bvh.clip.num_frames(), " frames");
   EXPECT_THAT(csv.output, ::testing::HasSubstr(frames));
   const CommandResult nan = Python("path " + dir.File("nan.csv"));
-  EXPECT_EQ(nan.exit_code, 1);
+  EXPECT_EQ(nan.exit_code, 2);  // Invalid input, as synth.
   EXPECT_THAT(nan.output, ::testing::HasSubstr(
                               "INVALID_ARGUMENT: path[1].z_m is not finite"));
   const CommandResult missing = Python("path " + dir.File("missing.json"));

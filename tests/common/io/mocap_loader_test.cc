@@ -30,7 +30,10 @@ TEST(GlobMatchTest, Patterns) {
 TEST(GlobMatchTest, AnUnclosedSetIsAnErrorNamingWhere) {
   EXPECT_OK(CheckGlob("16_1[1-9]"));
   EXPECT_OK(CheckGlob("16_[]x]5"));  // ']' first in a set is a member.
-  EXPECT_OK(CheckGlob("16_\\[1"));    // An escaped '[' is a literal.
+  EXPECT_OK(CheckGlob("16_\\[1"));   // An escaped '[' is a literal.
+  EXPECT_OK(CheckGlob("16_[12]5,14_0[1-3]"));
+  // A comma ends an alternative, inside a set too.
+  EXPECT_EQ(CheckGlob("16_[1,2]5").code(), absl::StatusCode::kInvalidArgument);
   const absl::Status s = CheckGlob("16_1[1-9");
   EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(std::string(s.message()),
