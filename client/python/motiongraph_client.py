@@ -753,7 +753,7 @@ def main():
     p.add_argument("--graph", default="", help=graph_help)
     p = verbs.add_parser("circle", help="Follow a circle; write BVH or JSON. Exit code: 0 the "
                          "walk followed it to the end, 3 cannot follow, 4 motion cap, "
-                         "5 overshoot, 1 an error")
+                         "5 overshoot, 6 cancelled, 2 invalid input, 1 another error")
     p.add_argument("--graph", default="", help=graph_help)
     p.add_argument("--radius", type=float, default=1.41, help="metres")
     p.add_argument("--labels", default="", help="motion kinds to use, e.g. walk (see list)")
