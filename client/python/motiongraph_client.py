@@ -137,7 +137,7 @@ def read_path_file(path):
     """Points (x, z) in metres and per-segment labels (or []) from a path file
     in the formats `motiongraph synth --path` reads: JSON {"points": [[x, z],
     ...], "labels": [...]} or a bare [[x, z], ...]; CSV one "x,z" (or
-    "x,z,label") per line with an optional "x,z" header. The server checks the
+    "x,z,label") per line with an optional "x,z" header, '#' comments. The server checks the
     numbers (a NaN is INVALID_ARGUMENT naming the point); this only parses."""
     try:
         with open(path, encoding="utf-8") as f:
@@ -164,7 +164,8 @@ def read_path_file(path):
         out = []
         for i, p in enumerate(points):
             if not (isinstance(p, list) and len(p) == 2
-                    and all(isinstance(v, (int, float)) for v in p)):
+                    and all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                            for v in p)):
                 raise InvalidInput("%s: points[%d]: expected [x, z] numbers, got %r"
                                    % (path, i, p))
             out.append((float(p[0]), float(p[1])))
