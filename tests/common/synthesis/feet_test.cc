@@ -75,6 +75,28 @@ absl::StatusOr<BuiltSkeleton> OneLegSkeleton() {
   return b.Build();
 }
 
+// An empty 30 Hz clip of OneLegSkeleton.
+Clip OneLegClip(const char* name) {
+  Clip clip;
+  clip.name = name;
+  clip.frame_rate_hz = 30;
+  clip.num_joints = 5;
+  return clip;
+}
+
+// Appends a frame of OneLegSkeleton: the root at `root`, the hip bent 0.3
+// rad, the knee and the ankle by these angles, all about x.
+void AppendLegFrame(Clip& clip, const glm::vec3& root, float knee_rad,
+                    float ankle_rad) {
+  const glm::vec3 x(1, 0, 0);
+  clip.root_positions.push_back(root);
+  clip.local_rotations.push_back(glm::quat(1, 0, 0, 0));
+  clip.local_rotations.push_back(glm::angleAxis(0.3f, x));
+  clip.local_rotations.push_back(glm::angleAxis(knee_rad, x));
+  clip.local_rotations.push_back(glm::angleAxis(ankle_rad, x));
+  clip.local_rotations.push_back(glm::quat(1, 0, 0, 0));
+}
+
 TEST(FootskateCleanerTest, PulledAwayPlantedFootIsPutBack) {
   // One leg, the knee bent; the shin swings ±0.15 rad while the ankle is
   // said to be planted.
@@ -85,21 +107,12 @@ TEST(FootskateCleanerTest, PulledAwayPlantedFootIsPutBack) {
   ASSERT_EQ(legs.size(), 1u);
   const auto points = ContactPointsOf(legs);
   ASSERT_EQ(points.size(), 2u);  // Ankle, toe.
-  Clip raw;
-  raw.name = "pulled";
-  raw.frame_rate_hz = 30;
-  raw.num_joints = 5;
+  Clip raw = OneLegClip("pulled");
   const int n = 60;
   std::vector<std::uint32_t> masks(n, 1u);  // The ankle is planted throughout.
   for (int f = 0; f < n; ++f) {
-    raw.root_positions.emplace_back(0.0f, 0.95f, 0.0f);
     const float swing = 0.15f * std::sin(2 * 3.14159265f * f / 20);
-    raw.local_rotations.push_back(glm::quat(1, 0, 0, 0));
-    raw.local_rotations.push_back(glm::angleAxis(0.3f, glm::vec3(1, 0, 0)));
-    raw.local_rotations.push_back(
-        glm::angleAxis(-0.6f + swing, glm::vec3(1, 0, 0)));
-    raw.local_rotations.push_back(glm::angleAxis(0.3f, glm::vec3(1, 0, 0)));
-    raw.local_rotations.push_back(glm::quat(1, 0, 0, 0));
+    AppendLegFrame(raw, glm::vec3(0.0f, 0.95f, 0.0f), -0.6f + swing, 0.3f);
   }
   FootskateCleaner cleaner(s, points, legs, raw.frame_rate_hz);
   const Clip out = CleanInChunks(cleaner, raw, masks, 7);
@@ -135,20 +148,12 @@ TEST(FootskateCleanerTest, AFadingLockTurnsNoJointFasterThanItsLimit) {
   const auto legs = FindLegs(s);
   ASSERT_EQ(legs.size(), 1u);
   const auto points = ContactPointsOf(legs);
-  Clip raw;
-  raw.name = "walking-on";
-  raw.frame_rate_hz = 30;
-  raw.num_joints = 5;
+  Clip raw = OneLegClip("walking-on");
   const int n = 60, plant_end = 15;
   std::vector<std::uint32_t> masks(n, 0u);
   for (int f = 0; f < n; ++f) {
     if (f < plant_end) masks[f] = 1u;  // The ankle.
-    raw.root_positions.emplace_back(0.0f, 0.95f, 0.6f * f / 30.0f);
-    raw.local_rotations.push_back(glm::quat(1, 0, 0, 0));
-    raw.local_rotations.push_back(glm::angleAxis(0.3f, glm::vec3(1, 0, 0)));
-    raw.local_rotations.push_back(glm::angleAxis(-0.6f, glm::vec3(1, 0, 0)));
-    raw.local_rotations.push_back(glm::angleAxis(0.3f, glm::vec3(1, 0, 0)));
-    raw.local_rotations.push_back(glm::quat(1, 0, 0, 0));
+    AppendLegFrame(raw, glm::vec3(0.0f, 0.95f, 0.6f * f / 30.0f), -0.6f, 0.3f);
   }
   constexpr float kLimit = 1.0f;
   const int leg_joints[] = {legs[0].hip, legs[0].knee, legs[0].ankle};
@@ -210,22 +215,13 @@ TEST(FootskateCleanerTest, AHeelLettingGoUnderAHeldToeTurnsTheFootNoFaster) {
   ASSERT_EQ(legs.size(), 1u);
   const auto points = ContactPointsOf(legs);
   ASSERT_EQ(points.size(), 2u);  // Ankle (bit 0), toe (bit 1).
-  Clip raw;
-  raw.name = "heel-off";
-  raw.frame_rate_hz = 30;
-  raw.num_joints = 5;
+  Clip raw = OneLegClip("heel-off");
   const int n = 50, heel_end = 15, toe_end = 30;
   std::vector<std::uint32_t> masks(n, 0u);
   for (int f = 0; f < n; ++f) {
     masks[f] = (f < heel_end ? 1u : 0u) | (f < toe_end ? 2u : 0u);
     const float pitch = 0.5f * std::clamp((f - 8) / 6.0f, 0.0f, 1.0f);
-    raw.root_positions.emplace_back(0.0f, 0.95f, 0.0f);
-    raw.local_rotations.push_back(glm::quat(1, 0, 0, 0));
-    raw.local_rotations.push_back(glm::angleAxis(0.3f, glm::vec3(1, 0, 0)));
-    raw.local_rotations.push_back(glm::angleAxis(-0.6f, glm::vec3(1, 0, 0)));
-    raw.local_rotations.push_back(
-        glm::angleAxis(0.3f + pitch, glm::vec3(1, 0, 0)));
-    raw.local_rotations.push_back(glm::quat(1, 0, 0, 0));
+    AppendLegFrame(raw, glm::vec3(0.0f, 0.95f, 0.0f), -0.6f, 0.3f + pitch);
   }
   constexpr float kLimit = 1.0f;
   const int ankle = legs[0].ankle, toe = legs[0].toe;
