@@ -240,6 +240,8 @@ absl::StatusOr<std::vector<std::string>> ParseClipLabels(
     MG_RETURN_IF_ERROR(s.CheckPrintable());
     const auto& t = s.Tokens();
     if (t.size() != 2) return s.Error("expected '<clip glob> <label>'");
+    if (absl::Status bad = CheckGlob(t[0]); !bad.ok())
+      return s.Error(bad.message());
     rules.emplace_back(std::string(t[0]), std::string(t[1]));
   }
   std::vector<std::string> labels(names.size());

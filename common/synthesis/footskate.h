@@ -124,8 +124,8 @@ class FootskateCleaner {
   // the limit a knee the lock held far from its own bend snaps back within the
   // fade faster than the source ever turns it. The synthesis passes the fastest
   // each joint turns in the source clips (SourceMotionStats): on five paths
-  // on five graphs the p99 instead left fading feet up to 12 cm behind, the
-  // fastest up to 4 cm.
+  // on five graphs, when it was chosen, the p99 instead left fading feet up
+  // to 12 cm behind, the fastest up to 4 cm (2.8 cm with today's cleanup).
   FootskateCleaner(const Skeleton& skeleton, std::vector<ContactPoint> points,
                    std::vector<FootLeg> legs, double fps,
                    const FootskateOptions& options = {},

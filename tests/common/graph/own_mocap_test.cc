@@ -125,5 +125,20 @@ TEST(OwnMocapTest, ATeleportIsSplitAndNeverBlendedAcross) {
   }
 }
 
+TEST(OwnMocapTest, ALabelsFileWithAnUnclosedSetNamesTheLine) {
+  const std::vector<std::string> names = {"16_15", "16_35"};
+  ASSERT_OK_AND_ASSIGN(
+      std::vector<std::string> labels,
+      ParseClipLabels("kinds.labels", "16_1[5] walk\n16_3* run\n", names));
+  EXPECT_EQ(labels, (std::vector<std::string>{"walk", "run"}));
+  const auto bad =
+      ParseClipLabels("kinds.labels", "16_3* run\n16_1[5 walk\n", names);
+  EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(bad.status().message()),
+              ::testing::HasSubstr("kinds.labels:2:"));
+  EXPECT_THAT(std::string(bad.status().message()),
+              ::testing::HasSubstr("has no closing ']'"));
+}
+
 }  // namespace
 }  // namespace motiongraph
