@@ -6,6 +6,7 @@
 #include <cmath>
 #include <ctime>
 #include <glm/geometric.hpp>
+#include <glm/gtc/constants.hpp>
 
 #include "common/motion/kinematics.h"
 #include "common/motion/two_bone_ik.h"
@@ -81,6 +82,7 @@ FootskateCleaner::FootskateCleaner(const Skeleton& skeleton,
   }
   previous_foot_.assign(legs_.size(), glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
   previous_raw_foot_ = previous_foot_;
+  previous_bend_.assign(legs_.size(), -1.0f);
   plants_.resize(points_.size());
   first_pending_.assign(points_.size(), 0);
   const int nj = skeleton.num_joints();
@@ -307,6 +309,55 @@ void FootskateCleaner::SoftenReach(int l, LegGoal& g) const {
   g.ankle = pos_[legs_[l].hip] + d * (softened / len);
 }
 
+float FootskateCleaner::PivotOnHeldToe(const Clip& raw, int l, int f,
+                                       LegGoal& g) const {
+  const FootLeg& leg = legs_[l];
+  if (f == 0 || speed_limits_rad_s_.empty() || !g.has_toe_goal ||
+      !g.toe_locked || g.ankle_locked || previous_bend_[l] < 0)
+    return -1;
+  // The bends the knee can reach this frame at its speed limit, and the
+  // hip-to-ankle distances they give (d² = a² + b² + 2ab cos bend).
+  const float limit =
+      std::max(speed_limits_rad_s_[leg.knee],
+               glm::length(AngularVelocity(raw.rotations(f - 1)[leg.knee],
+                                           raw.rotations(f)[leg.knee], fps_)));
+  if (!(limit > 0)) return -1;
+  const float step = limit / static_cast<float>(fps_);
+  const auto offsets = skeleton_.offsets();
+  const float a = glm::length(offsets[leg.knee]);
+  const float b = glm::length(offsets[leg.ankle]);
+  const auto reach_at = [&](float bend) {
+    return std::sqrt(
+        std::max(0.0f, a * a + b * b + 2 * a * b * std::cos(bend)));
+  };
+  const float pi = glm::pi<float>();
+  const float d_max =
+      std::min(g.reach, reach_at(std::max(0.0f, previous_bend_[l] - step)));
+  const float d_min = reach_at(std::min(pi, previous_bend_[l] + step));
+  const glm::vec3 hip = pos_[leg.hip];
+  const float d = glm::length(g.ankle - hip);
+  if (d <= d_max && d >= d_min) return -1;
+  const float wanted = std::clamp(d, d_min, d_max);
+  // Turn the foot about the held toe, in the plane of hip, toe and ankle,
+  // until the ankle is `wanted` from the hip (law of cosines at the toe).
+  const glm::vec3 h = hip - g.toe_lock;
+  const glm::vec3 u = g.ankle - g.toe_lock;
+  const float hl = glm::length(h), r = glm::length(u);
+  if (hl < 1e-6f || r < 1e-6f) return -1;
+  const float c = (hl * hl + r * r - wanted * wanted) / (2 * r * hl);
+  if (c < -1.0f || c > 1.0f) return -1;
+  const glm::vec3 hn = h / hl;
+  const glm::vec3 e = u - glm::dot(u, hn) * hn;
+  const float el = glm::length(e);
+  if (el < 1e-6f) return -1;
+  const glm::vec3 turned =
+      r * (c * hn + std::sqrt(std::max(0.0f, 1 - c * c)) * (e / el));
+  g.foot_turn = glm::normalize(RotationBetween(-u, -turned) * g.foot_turn);
+  const glm::vec3 before = g.ankle;
+  g.ankle = g.toe_lock + turned;
+  return glm::length(g.ankle - before);
+}
+
 glm::vec3 FootskateCleaner::Riding(const glm::vec3& shift) {
   return glm::vec3(shift.x, std::max(shift.y, 0.0f), shift.z);
 }
@@ -393,6 +444,8 @@ void FootskateCleaner::CleanFrame(const Clip& raw, int f, Clip& out) {
   const int nl = std::min<int>(legs_.size(), kMaxLegs);
   LegGoal goals[kMaxLegs];
   float foot_lag[kMaxLegs];
+  float pivot_lag[kMaxLegs];
+  std::fill(pivot_lag, pivot_lag + nl, -1.0f);
   for (int l = 0; l < nl; ++l) {
     goals[l] = GoalOf(l, f);
     foot_lag[l] = LimitFootTurn(l, f, goals[l]);
@@ -451,6 +504,7 @@ void FootskateCleaner::CleanFrame(const Clip& raw, int f, Clip& out) {
       continue;
     }
     SoftenReach(l, g);
+    pivot_lag[l] = PivotOnHeldToe(raw, l, f, g);
     const TwoBoneIkSolution s =
         SolveTwoBoneIk(pos_[leg.hip], pos_[leg.knee], pos_[leg.ankle], g.ankle,
                        g.reach, global_[leg.knee] * bend_local_[l]);
@@ -461,6 +515,7 @@ void FootskateCleaner::CleanFrame(const Clip& raw, int f, Clip& out) {
   bool slowed[kMaxLegs];
   LimitFadingSpeeds(raw, f, goals, nl, out, slowed);
   for (int l = 0; l < nl; ++l) {
+    foot_lag[l] = std::max(foot_lag[l], pivot_lag[l]);
     if (foot_lag[l] < 0) continue;
     stats_.speed_limited_leg_frames += !slowed[l];
     stats_.max_speed_limited_lag_m =
@@ -472,7 +527,12 @@ void FootskateCleaner::CleanFrame(const Clip& raw, int f, Clip& out) {
 
   // How well the targets were met, and how fast the correction turns.
   ForwardKinematics(parents, skeleton_.offsets(), root, local_, pos_, global_);
-  for (int l = 0; l < nl; ++l) previous_foot_[l] = global_[legs_[l].ankle];
+  for (int l = 0; l < nl; ++l) {
+    const FootLeg& leg = legs_[l];
+    previous_foot_[l] = global_[leg.ankle];
+    previous_bend_[l] =
+        KneeBendRad(pos_[leg.hip], pos_[leg.knee], pos_[leg.ankle]);
+  }
   for (int l = 0; l < nl; ++l) {
     const LegGoal& g = goals[l];
     if (!g.constrained && !slowed[l]) continue;

@@ -27,7 +27,9 @@
 //     move except downwards (a lowered root would push a swinging foot into
 //     the floor): they keep their height, the knee bending more.
 //  4. Analytic two-bone IK (two_bone_ik.h) on hip-knee-ankle; the foot keeps
-//     its world orientation (times the toe correction of step 2).
+//     its world orientation (times the toe correction of step 2), except
+//     that with speed limits a foot held by its toe alone turns about the toe
+//     where keeping it would bend the knee faster than its limit.
 // A frame is final once the plants that can reach it — starting up to
 // fade_in_s later — have their targets: FootskateDelayFrames() frames after it
 // arrives. Units: metres, seconds, radians; world frame of the motion.
@@ -93,9 +95,10 @@ struct FootskateStats {
   int root_adjusted_frames = 0;
   double max_root_shift_m = 0;
   // Leg-frames the speed limits slowed (see FootskateCleaner: the hip, knee
-  // or ankle of a leg without a full lock, or the turn of a foot one lock
-  // holds), and the largest distance they left an ankle from where it would
-  // have been, metres.
+  // or ankle of a leg without a full lock, the turn of a foot one lock holds,
+  // or the knee of a leg whose toe a full lock holds, the foot turning about
+  // the toe instead), and the largest distance they left an ankle from where
+  // it would have been, metres.
   int speed_limited_leg_frames = 0;
   double max_speed_limited_lag_m = 0;
   // Per joint: the largest rotation speed of the correction (cleaned local
@@ -117,15 +120,18 @@ class FootskateCleaner {
   // its locks (a heel lock fading under a toe lock, say) turns in the world
   // at most max(its ankle's limit, its uncleaned world turn) — the ankle's
   // local limit used for the foot's world turn, a proxy — its ankle target
-  // following so that the fuller lock still holds exactly. A full lock is
-  // never slowed, so a lag built up while a lock fades in is closed in the
-  // lock's first full frame (no faster than without the limit). A fading lock
-  // is a soft target, so its foot may lag it there (FootskateStats); without
-  // the limit a knee the lock held far from its own bend snaps back within the
-  // fade faster than the source ever turns it. The synthesis passes the fastest
-  // each joint turns in the source clips (SourceMotionStats): on five paths
-  // on five graphs, when it was chosen, the p99 instead left fading feet up
-  // to 12 cm behind, the fastest up to 4 cm (2.8 cm with today's cleanup).
+  // following so that the fuller lock still holds exactly; and the knee of a
+  // leg whose toe a full lock holds (its heel not) bends at most at its limit,
+  // the foot turning about the held toe instead (PivotOnHeldToe). A full lock
+  // is otherwise never slowed, so a lag built up while a lock fades in is
+  // closed in the lock's first full frame (no faster than without the limit). A
+  // fading lock is a soft target, so its foot may lag it there
+  // (FootskateStats); without the limit a knee the lock held far from its own
+  // bend snaps back within the fade faster than the source ever turns it. The
+  // synthesis passes the fastest each joint turns in the source clips
+  // (SourceMotionStats): on five paths on five graphs, when it was chosen, the
+  // p99 instead left fading feet up to 12 cm behind, the fastest up to 4 cm
+  // (2.8 cm with today's cleanup).
   FootskateCleaner(const Skeleton& skeleton, std::vector<ContactPoint> points,
                    std::vector<FootLeg> legs, double fps,
                    const FootskateOptions& options = {},
@@ -177,6 +183,14 @@ class FootskateCleaner {
   // following so that the fuller lock still holds. Returns how far the
   // ankle target moved for it (metres), or -1 when the turn was not slowed.
   float LimitFootTurn(int leg, int f, LegGoal& goal) const;
+  // A foot whose toe a full lock holds (its ankle's lock not full) turns
+  // about the toe so that the knee bends no faster than its speed limit
+  // (max of the source's fastest and its uncleaned speed) from the previous
+  // cleaned frame: the ankle target moves instead of the knee popping (the
+  // source knee of subject 16 can straighten to 0 for one frame under a
+  // planted toe). Returns how far the ankle target moved (metres), or -1 when
+  // it did not (or could not: the foot cannot reach a distance allowed).
+  float PivotOnHeldToe(const Clip& raw, int leg, int f, LegGoal& goal) const;
   // Moves a fading lock's ankle target inside the soft zone of its reach
   // (FootskateOptions::soft_reach_share).
   void SoftenReach(int leg, LegGoal& goal) const;
@@ -233,6 +247,9 @@ class FootskateCleaner {
   // Per leg: the foot's world orientation at the previous cleaned frame and
   // uncleaned (LimitFootTurn).
   std::vector<glm::quat> previous_foot_, previous_raw_foot_;
+  // Per leg: the knee's bend from straight at the previous cleaned frame
+  // (radians; -1 before the first).
+  std::vector<float> previous_bend_;
   // Previous frame's correction per joint (speed statistics).
   std::vector<glm::quat> previous_correction_;
   // The root's move at the previous cleaned frame (metres), and its decay

@@ -265,6 +265,68 @@ TEST(FootskateCleanerTest, AHeelLettingGoUnderAHeldToeTurnsTheFootNoFaster) {
   EXPECT_LT(toe_drift(limited), 1e-3f);
 }
 
+TEST(FootskateCleanerTest, AToeHeldWhileItsFootPitchesBendsTheKneeNoFaster) {
+  // Only the toe is planted (frames 0-39, the heel free) while the raw
+  // ankle pitches the foot by 0.3 rad for frame 20 alone, as subject 16's
+  // source legs do for a frame under a planted toe: keeping the foot's
+  // orientation with the toe held moves the ankle target, and the IK would
+  // bend the knee in that one frame far faster than it ever turns. With a
+  // limit (1 rad/s) the foot turns about the held toe instead: the knee turns
+  // no faster, and the toe stays on its lock either way.
+  auto built = OneLegSkeleton();
+  ASSERT_OK(testing::ToStatus(built));
+  const Skeleton& s = built->skeleton;
+  const auto legs = FindLegs(s);
+  ASSERT_EQ(legs.size(), 1u);
+  const auto points = ContactPointsOf(legs);
+  ASSERT_EQ(points.size(), 2u);  // Ankle (bit 0), toe (bit 1).
+  Clip raw = OneLegClip("toe-held");
+  const int n = 60, toe_end = 40, glitch = 20;
+  std::vector<std::uint32_t> masks(n, 0u);
+  for (int f = 0; f < n; ++f) {
+    masks[f] = f < toe_end ? 2u : 0u;
+    AppendLegFrame(raw, glm::vec3(0.0f, 0.95f, 0.0f), -0.6f,
+                   f == glitch ? 0.6f : 0.3f);
+  }
+  constexpr float kLimit = 1.0f;
+  const int knee = legs[0].knee, toe = legs[0].toe;
+  // The knee's fastest local turn while the toe is held (rad/s), and how far
+  // the toe left its lock (metres).
+  auto fastest_knee = [&](const Clip& out) {
+    float fastest = 0;
+    for (int f = 1; f < toe_end; ++f)
+      fastest = std::max(
+          fastest, glm::length(AngularVelocity(out.rotations(f - 1)[knee],
+                                               out.rotations(f)[knee], 30.0)));
+    return fastest;
+  };
+  auto toe_drift = [&](const Clip& out) {
+    const auto pos = Positions(s, out);
+    float worst = 0;
+    for (int f = 1; f < toe_end; ++f)
+      worst = std::max(worst, glm::length(pos[f * 5 + toe] - pos[toe]));
+    return worst;
+  };
+  FootskateCleaner free_cleaner(s, points, legs, raw.frame_rate_hz);
+  const Clip unlimited = CleanInChunks(free_cleaner, raw, masks, 7);
+  FootskateCleaner limited_cleaner(s, points, legs, raw.frame_rate_hz, {},
+                                   std::vector<float>(5, kLimit));
+  const Clip limited = CleanInChunks(limited_cleaner, raw, masks, 7);
+  std::printf(
+      "[footskate] foot pitching for a frame under a held toe: the knee "
+      "turns at up to %.2f rad/s unlimited, %.2f limited (limit %.1f); toe "
+      "off its lock %.3f / %.3f mm; %d leg-frames slowed, ankle %.1f mm "
+      "from its target\n",
+      fastest_knee(unlimited), fastest_knee(limited), kLimit,
+      1000 * toe_drift(unlimited), 1000 * toe_drift(limited),
+      limited_cleaner.stats().speed_limited_leg_frames,
+      1000 * limited_cleaner.stats().max_speed_limited_lag_m);
+  EXPECT_GT(fastest_knee(unlimited), 2 * kLimit);  // It would pop.
+  EXPECT_LE(fastest_knee(limited), kLimit * 1.01f);
+  EXPECT_LT(toe_drift(unlimited), 1e-3f);
+  EXPECT_LT(toe_drift(limited), 1e-3f);
+}
+
 TEST(FootskateCleanerTest, RealWalkIsLeftAlmostUnchanged) {
   // 16_15 with its own contacts: its feet do not skate, so the cleanup has
   // little to do.
