@@ -50,6 +50,45 @@ double DistanceToPath(const Path& path, glm::dvec2 p) {
 
 namespace {
 
+// Distance from q to the polyline through `track` (at least one point).
+double DistanceToTrack(const std::vector<glm::dvec2>& track, glm::dvec2 q) {
+  double best2 = glm::dot(q - track[0], q - track[0]);
+  for (std::size_t i = 0; i + 1 < track.size(); ++i) {
+    const glm::dvec2 a = track[i], ab = track[i + 1] - a;
+    const double len2 = glm::dot(ab, ab);
+    const double t =
+        len2 > 0 ? std::clamp(glm::dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
+    const glm::dvec2 d = q - (a + t * ab);
+    best2 = std::min(best2, glm::dot(d, d));
+  }
+  return std::sqrt(best2);
+}
+
+// SynthesisMetrics::max_path_miss_m.
+double MaxPathMiss(const Clip& motion, const Path& path) {
+  constexpr std::size_t kMaxTrack = 20000, kMaxSamples = 2000;
+  const int n = motion.num_frames();
+  const int stride = static_cast<int>((n + kMaxTrack - 1) / kMaxTrack);
+  std::vector<glm::dvec2> track;
+  track.reserve(n / std::max(1, stride) + 2);
+  for (int f = 0; f < n; f += std::max(1, stride)) {
+    const glm::vec3& r = motion.root_positions[f];
+    track.emplace_back(r.x, r.z);
+  }
+  const glm::vec3& last = motion.root_positions[n - 1];
+  track.emplace_back(last.x, last.z);
+  const double spacing =
+      std::max(0.05, path.length_m() / static_cast<double>(kMaxSamples));
+  double worst = 0;
+  for (double arc = 0;; arc += spacing) {
+    const bool end = arc >= path.length_m();
+    worst = std::max(
+        worst, DistanceToTrack(track, path.At(end ? path.length_m() : arc)));
+    if (end) break;
+  }
+  return worst;
+}
+
 // Path error from the per-frame deviations, cross-track from the motion.
 void AddPathNumbers(const Clip& motion, const std::vector<double>& dev,
                     const Path* path, SynthesisMetrics& m) {
@@ -61,6 +100,7 @@ void AddPathNumbers(const Clip& motion, const std::vector<double>& dev,
       m.max_cross_track_m = std::max(m.max_cross_track_m, d);
     }
     m.rms_cross_track_m = std::sqrt(sum / motion.num_frames());
+    m.max_path_miss_m = MaxPathMiss(motion, *path);
   }
   for (double d : dev) {
     m.total_path_error_m2 += d;
@@ -212,6 +252,7 @@ std::string MetricsToJson(const SynthesisMetrics& m, bool pretty) {
   w.Key("max_deviation_m").Number(m.max_deviation_m);
   w.Key("rms_cross_track_m").Number(m.rms_cross_track_m);
   w.Key("max_cross_track_m").Number(m.max_cross_track_m);
+  w.Key("max_path_miss_m").Number(m.max_path_miss_m);
   w.Key("transitions_used").Int(m.transitions_used);
   w.Key("transition_frames").Int(m.transition_frames);
   w.Key("avg_footslide_per_transition_frame_m")

@@ -85,6 +85,13 @@ struct SynthesisMetrics {
   // and largest, metres.
   double rms_cross_track_m = 0;
   double max_cross_track_m = 0;
+  // The other way round: the largest distance from a point of the path to
+  // the root's track (the polyline through every frame's root), metres: how
+  // much of the path the walk left out (a corner cut, a loop or an
+  // out-and-back spike skipped, an unfinished end). The path is sampled every
+  // 5 cm (coarser beyond 2,000 samples) and the track is thinned to at most
+  // 20,000 segments on very long walks.
+  double max_path_miss_m = 0;
   int transitions_used = 0;
   int transition_frames = 0;
   double avg_footslide_per_transition_frame_m = 0;

@@ -36,7 +36,8 @@ absl::string_view OutcomeDescription(Outcome o) {
       return "DID NOT reach the end: walked past the path's length circling "
              "its end (it turns too wide to get there)";
     case Outcome::kCannotFollow:
-      return "DID NOT follow the path: strayed beyond the follow tolerance";
+      return "DID NOT follow the path: strayed beyond the follow tolerance or "
+             "left part of the path out";
     case Outcome::kCancelled:
       return "cancelled before the end";
     case Outcome::kCompleted:

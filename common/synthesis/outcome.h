@@ -2,16 +2,20 @@
 // stream summary (motiongraph.v1.Outcome), `motiongraph synth`'s exit code and
 // every client.
 //
-// A path synthesis *followed* the path when it reached the path's end and the
+// A path synthesis *followed* the path when it reached the path's end, the
 // character never strayed further than the follow tolerance from the drawn
-// line (SynthesisOptions::follow_tolerance_m, cross-track); every other outcome
-// says why it did not. Checked in this order, the first that applies wins:
+// line (SynthesisOptions::follow_tolerance_m, cross-track) and it came within
+// that tolerance of every point of the drawn line (none left out:
+// SynthesisMetrics::max_path_miss_m); every other outcome says why it did not.
+// Checked in this order, the first that applies wins:
 //   kCancelled     the caller stopped it (client cancel, deadline, shutdown);
 //   kMotionCap     it stopped at the motion cap before reaching the end;
 //   kOvershoot     it walked past the path's length circling the end without
 //                  getting within the halt radius of it (it turns too wide);
 //   kCannotFollow  the character strayed beyond the tolerance (even if it
-//                  reached the end later), the search ended the walk for
+//                  reached the end later), left part of the path farther
+//                  than the tolerance (a spike or a loop it did not walk),
+//                  the search ended the walk for
 //                  staying off the path (SearchResult::diverged), or it ended
 //                  away from the end: the graph cannot make this path;
 //   kGuard         it followed and reached the end, but a per-horizon search

@@ -14,6 +14,10 @@ constexpr double kWindowM = 0.2;
 // A stretch is too tight when it turns this much faster than 1 / radius (so
 // a circle of exactly the radius, drawn as a polygon, is left alone).
 constexpr double kTolerance = 1.05;
+// The smoothing stops before any drawn point is farther than this many radii
+// from the walkable path (a 150-degree corner rounded on the full radius
+// leaves its tip 2.86 radii away; a spike drawn out and back would vanish).
+constexpr double kMaxMissRadii = 1.5;
 // Laplacian step size (0.5: each point moves half way to its neighbours'
 // midpoint).
 constexpr double kStep = 0.5;
@@ -87,6 +91,37 @@ double DistanceToPolyline(const std::vector<glm::dvec2>& line, glm::dvec2 q) {
   return best;
 }
 
+// Whether every point of `drawn` lies within `bound` of the polyline `p`.
+// Each point's search starts at the segment its share of the arc points to
+// and widens from there, so it is quick where the two still match.
+bool Covers(const std::vector<glm::dvec2>& p,
+            const std::vector<glm::dvec2>& drawn, double bound) {
+  const double bound2 = bound * bound;
+  const int n = static_cast<int>(drawn.size());
+  const int segments = static_cast<int>(p.size()) - 1;
+  const auto near = [&](int j, glm::dvec2 q) {
+    const glm::dvec2 a = p[j], ab = p[j + 1] - a;
+    const double len2 = glm::dot(ab, ab);
+    const double u =
+        len2 > 0 ? std::clamp(glm::dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
+    const glm::dvec2 d = q - (a + u * ab);
+    return glm::dot(d, d) <= bound2;
+  };
+  for (int i = 0; i < n; ++i) {
+    const int start =
+        n > 1 ? static_cast<int>(std::lround(static_cast<double>(i) *
+                                             (segments - 1) / (n - 1)))
+              : 0;
+    bool found = false;
+    for (int k = 0; !found && (start - k >= 0 || start + k < segments); ++k) {
+      found = (start + k < segments && near(start + k, drawn[i])) ||
+              (k > 0 && start - k >= 0 && near(start - k, drawn[i]));
+    }
+    if (!found) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 Path WalkablePath(const Path& drawn, double min_radius_m,
@@ -108,13 +143,18 @@ Path WalkablePath(const Path& drawn, double min_radius_m,
   bool tight = false;
   std::vector<char> mark = TightPoints(p, h, min_radius_m, w, reach, &tight);
   if (!tight) return drawn;
+  const double max_miss = kMaxMissRadii * min_radius_m;
   while (tight && rep.steps < max_steps) {
     next = p;
     for (std::size_t i = 1; i + 1 < p.size(); ++i) {
       if (mark[i])
         next[i] = p[i] + kStep * (0.5 * (p[i - 1] + p[i + 1]) - p[i]);
     }
-    p = Resample(next, h);
+    next = Resample(next, h);
+    // A turn back on itself would shrink away (a spike drawn out and back
+    // vanishes from its tip): stop before any drawn point is left out.
+    if (next.size() < 2 || !Covers(next, original, max_miss)) break;
+    p = std::move(next);
     ++rep.steps;
     mark = TightPoints(p, h, min_radius_m, w, reach, &tight);
   }

@@ -124,7 +124,8 @@ inline constexpr NumericParameter kPathSpacing{
     "Resample the path at this spacing"};
 
 // A path synthesis whose character strays further than this from the drawn
-// line (cross-track) did not follow it (Outcome::kCannotFollow).
+// line (cross-track), or leaves a point of the line further than this from
+// its walk, did not follow it (Outcome::kCannotFollow).
 inline constexpr NumericParameter kFollowTolerance{
     "follow_tolerance_m",
     "--follow-tolerance",
@@ -134,7 +135,7 @@ inline constexpr NumericParameter kFollowTolerance{
     100.0,
     false,
     "Report 'cannot follow' when the character strays further than this from "
-    "the path"};
+    "the path, or passes no nearer than this to some point of it"};
 
 }  // namespace search_parameters
 }  // namespace motiongraph

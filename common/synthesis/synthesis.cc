@@ -136,7 +136,8 @@ Outcome PathOutcome(const SearchResult& search, const SynthesisMetrics& m,
   if (search.motion_cap) return Outcome::kMotionCap;
   if (search.overshoot) return Outcome::kOvershoot;
   if (search.diverged || !search.halted ||
-      m.max_cross_track_m > options.follow_tolerance_m) {
+      m.max_cross_track_m > options.follow_tolerance_m ||
+      m.max_path_miss_m > options.follow_tolerance_m) {
     return Outcome::kCannotFollow;
   }
   if (search.expansion_guard || search.time_guard) return Outcome::kGuard;

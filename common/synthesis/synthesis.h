@@ -81,7 +81,9 @@ struct MotionOptions {
 // Options of a synthesis beyond the search's own.
 struct SynthesisOptions {
   // A path synthesis whose character strays further than this from the drawn
-  // line (cross-track, metres) did not follow it: Outcome::kCannotFollow.
+  // line (cross-track, metres), or passes no nearer than this to some point
+  // of it (SynthesisMetrics::max_path_miss_m), did not follow it:
+  // Outcome::kCannotFollow.
   double follow_tolerance_m = search_parameters::kFollowTolerance.default_value;
   MotionOptions motion;
 };

@@ -130,7 +130,8 @@ std::string Markdown(const std::string& title, const std::string& column,
 
 std::string SuiteCsvHeader() {
   return "graph,path,family,parameters,walkable,rms_m,max_deviation_m,"
-         "rms_drawn_m,cross_track_rms_m,cross_track_max_m,halted,overshoot,"
+         "rms_drawn_m,cross_track_rms_m,cross_track_max_m,path_miss_max_m,"
+         "halted,overshoot,"
          "diverged,reanchors,guard_fired,motion_s,cpu_s,cpu_per_motion_s,"
          "first_chunk_cpu_s,first_chunk_expansions,expansions,failed\n";
 }
@@ -138,15 +139,16 @@ std::string SuiteCsvHeader() {
 std::string SuiteCsv(const SuiteRow& r) {
   const SynthesisMetrics& m = r.m;
   return absl::StrFormat(
-      "%s,%s,%s,%s,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%d,%d,%d,%d,%.3f,%.4f,%.6g,"
+      "%s,%s,%s,%s,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%d,%d,%d,%d,%.3f,%.4f,"
+      "%.6g,"
       "%.5f,%d,%d,%d\n",
       CsvField(r.graph), CsvField(r.path), CsvField(r.family),
       CsvField(r.parameters), r.walkable ? 1 : 0, m.rms_deviation_m,
       m.max_deviation_m, r.rms_drawn_m, m.rms_cross_track_m,
-      m.max_cross_track_m, m.halted ? 1 : 0, m.overshoot ? 1 : 0,
-      r.diverged ? 1 : 0, r.reanchors, m.guard_fired ? 1 : 0, m.duration_s,
-      m.cpu_s, m.cpu_s_per_motion_s, m.first_chunk_cpu_s,
-      static_cast<long long>(r.first_chunk_expansions),
+      m.max_cross_track_m, m.max_path_miss_m, m.halted ? 1 : 0,
+      m.overshoot ? 1 : 0, r.diverged ? 1 : 0, r.reanchors,
+      m.guard_fired ? 1 : 0, m.duration_s, m.cpu_s, m.cpu_s_per_motion_s,
+      m.first_chunk_cpu_s, static_cast<long long>(r.first_chunk_expansions),
       static_cast<long long>(m.expansions), r.failed ? 1 : 0);
 }
 

@@ -42,6 +42,8 @@ std::string OutcomeLine(const SynthesisMetrics& m) {
   if (m.outcome == Outcome::kCannotFollow) {
     absl::StrAppendFormat(&line, " (%.2f m from the path at worst",
                           m.max_cross_track_m);
+    absl::StrAppendFormat(&line, "; a point of the path %.2f m from the walk",
+                          m.max_path_miss_m);
     if (m.diverged) {
       line += "; the search stopped a walk that stayed off the path";
     }
@@ -68,8 +70,10 @@ void PrintMetrics(const SynthesisMetrics& m, const Skeleton& skeleton,
         "max %.3f m\n",
         m.total_path_error_m2, m.mean_path_error_m2, m.rms_deviation_m,
         m.max_deviation_m);
-    std::printf("  cross-track: RMS %.4f m, max %.3f m\n", m.rms_cross_track_m,
-                m.max_cross_track_m);
+    std::printf(
+        "  cross-track: RMS %.4f m, max %.3f m; the path's farthest point "
+        "from the walk %.3f m\n",
+        m.rms_cross_track_m, m.max_cross_track_m, m.max_path_miss_m);
     std::printf(
         "  (measured against the drawn path, %.2f m; the search followed its "
         "walkable version, %.2f m, %d re-anchor%s)\n",
@@ -187,7 +191,8 @@ void RegisterSynth(CLI::App& app, Runner& run) {
       "synth",
       "Synthesise motion following a path. Exit code: 0 the walk followed the "
       "path to its end, 3 it could not follow (strayed beyond "
-      "--follow-tolerance), 4 it stopped at the motion cap, 5 it circled the "
+      "--follow-tolerance, or left a point of the path farther than that), 4 "
+      "it stopped at the motion cap, 5 it circled the "
       "end without reaching it, 1 an error (a missing or unreadable file), 2 "
       "invalid input (a bad command line, an option out of range, a file whose "
       "contents are invalid)");

@@ -285,7 +285,7 @@ TEST(FrameEncoderTest, SplitsChunksIntoMessages) {
   EXPECT_NEAR(last_progress, 0.8, 1e-12);
 }
 
-TEST(ProtoConvertTest, CarriesTheCleanupNumbers) {
+TEST(ProtoConvertTest, CarriesTheCleanupAndPathNumbers) {
   SynthesisMetrics m;
   m.cleanup = true;
   m.ik_max_ankle_error_m = 0.0004;
@@ -294,6 +294,7 @@ TEST(ProtoConvertTest, CarriesTheCleanupNumbers) {
   m.speed_limited_leg_frames = 7;
   m.max_speed_limited_lag_m = 0.012;
   m.max_rotation_speed_over_source_max = 0.93;
+  m.max_path_miss_m = 0.42;
   motiongraph::v1::Metrics out;
   MetricsToProto(m, &out);
   EXPECT_TRUE(out.cleanup());
@@ -303,6 +304,7 @@ TEST(ProtoConvertTest, CarriesTheCleanupNumbers) {
   EXPECT_EQ(out.speed_limited_leg_frames(), 7);
   EXPECT_DOUBLE_EQ(out.max_speed_limited_lag_m(), 0.012);
   EXPECT_DOUBLE_EQ(out.max_rotation_speed_over_source_max(), 0.93);
+  EXPECT_DOUBLE_EQ(out.max_path_miss_m(), 0.42);
 }
 
 TEST(ProtoConvertTest, ThinsHeaderPathsToTenCentimetres) {

@@ -4,7 +4,8 @@
 // pipeline streams cleaned motion whose planted feet stay put (metrics, IK
 // reach, path change, exported BVH re-read), adds no pops on a figure-eight
 // and keeps swinging feet out of the floor; foot-slide metrics are exact on
-// motion with a known slide; and inertialized transitions play.
+// motion with a known slide, and the path's cross-track and left-out numbers
+// on a known track; and inertialized transitions play.
 #include <cmath>
 #include <limits>
 
@@ -585,6 +586,32 @@ TEST(FootMetricsTest, SlideAndSkateRatioOfAKnownSlide) {
     EXPECT_NEAR(k.max_planted_speed_m_s, speed, 1e-3) << speed;
     EXPECT_EQ(k.skate_ratio, speed > kSkateSpeedMps ? 1.0 : 0.0) << speed;
   }
+}
+
+TEST(PathMetricsTest, CrossTrackAndThePathLeftOutOfAKnownTrack) {
+  // A root that walks 2 m along +x: against a 4 m line along x it never
+  // strays (cross-track 0) but leaves the line's last 2 m out; against an L
+  // (2 m along x, then 1 m along z) it leaves the L's end 1 m away.
+  const PreparedGraph& g = Walks();
+  const SynthesisResult& r = Circle().raw;
+  Clip m = r.motion;
+  const int n = m.num_frames();
+  for (int f = 0; f < n; ++f) {
+    m.root_positions[f] = glm::vec3(2.0f * f / (n - 1), 0.9f, 0.0f);
+  }
+  ASSERT_OK_AND_ASSIGN(
+      Path line,
+      Path::FromPolyline(std::vector<glm::dvec2>{{0, 0}, {4, 0}}, 0.01));
+  SynthesisMetrics k =
+      ComputeMetrics(g.graph, g.contacts, r.walk, m, {}, &line);
+  EXPECT_NEAR(k.max_cross_track_m, 0.0, 1e-6);
+  EXPECT_NEAR(k.max_path_miss_m, 2.0, 1e-6);
+  ASSERT_OK_AND_ASSIGN(
+      Path ell, Path::FromPolyline(
+                    std::vector<glm::dvec2>{{0, 0}, {2, 0}, {2, 1}}, 0.01));
+  k = ComputeMetrics(g.graph, g.contacts, r.walk, m, {}, &ell);
+  EXPECT_NEAR(k.max_cross_track_m, 0.0, 1e-6);
+  EXPECT_NEAR(k.max_path_miss_m, 1.0, 1e-3);
 }
 
 TEST(InertializedTransitionTest, PlaysTheSameWalkOnlyTransitionsDiffer) {

@@ -154,5 +154,34 @@ TEST(WalkablePathTest, OnlyTooTightStretchesChange) {
   EXPECT_EQ(WalkablePath(corner, 0.0).points().size(), corner.points().size());
 }
 
+// The distance from the farthest point of `drawn` to the polyline `walkable`.
+double FarthestLeftOut(const Path& drawn, const Path& walkable) {
+  double worst = 0;
+  for (const V& q : drawn.points())
+    worst = std::max(worst, DistanceToPath(walkable, q));
+  return worst;
+}
+
+TEST(WalkablePathTest, NothingDrawnIsLeftOut) {
+  // Out 5 m and back 4.5 m: the smoothing used to shrink the spike from its
+  // tip until 0.5 m of path were left (a 4.5 m spike gone); a 150-degree
+  // corner rounded on the whole radius left its vertex 2.86 radii away. Now
+  // no drawn point ends more than 1.5 radii from the walkable version.
+  ASSERT_OK_AND_ASSIGN(
+      Path spike, Path::FromPolyline(
+                      std::vector<glm::dvec2>{{0, 0}, {0, 5}, {0, 0.5}}, 0.01));
+  WalkablePathReport rep;
+  const Path kept = WalkablePath(spike, 0.5, &rep);
+  EXPECT_GT(rep.steps, 0);
+  EXPECT_LE(FarthestLeftOut(spike, kept), 0.75 + 0.01);
+  EXPECT_GT(kept.length_m(), 7.0);
+  ASSERT_OK_AND_ASSIGN(Path corner,
+                       Path::FromPolyline(CornerSuitePath(150).points, 0.01));
+  const Path rounded = WalkablePath(corner, 0.5, &rep);
+  EXPECT_GT(rep.steps, 0);
+  EXPECT_LE(FarthestLeftOut(corner, rounded), 0.75 + 0.01);
+  EXPECT_GT(FarthestLeftOut(corner, rounded), 0.5);  // It is still rounded.
+}
+
 }  // namespace
 }  // namespace motiongraph

@@ -157,6 +157,22 @@ TEST(SynthesizePathTest, OutcomesSayWhyAWalkDidNotFollow) {
   EXPECT_TRUE(r.search.cancelled);
   EXPECT_EQ(r.motion.num_frames(), 0);
   EXPECT_EQ(r.metrics.frames, 0);
+  // Out 5 m and back: the walk once "reached the end" after 0.33 s (the
+  // spike had been smoothed away). Now it walks the spike, and the path's
+  // farthest point from the walk is measured.
+  ASSERT_OK_AND_ASSIGN(
+      Path spike, Path::FromPolyline(
+                      std::vector<glm::dvec2>{{0, 0}, {0, 5}, {0, 0.5}}, 0.01));
+  ASSERT_OK_AND_ASSIGN(r, SynthesizePath(g, spike, SearchOptions{}));
+  std::printf(
+      "[outcome] out 5 m and back: %.2f s, %s, cross-track %.2f m, "
+      "the path's farthest point from the walk %.2f m\n",
+      r.metrics.duration_s, OutcomeName(r.metrics.outcome).data(),
+      r.metrics.max_cross_track_m, r.metrics.max_path_miss_m);
+  EXPECT_GT(r.metrics.duration_s, 5.0);
+  EXPECT_LT(r.metrics.max_path_miss_m, 1.0);
+  EXPECT_EQ(Followed(r.metrics.outcome),
+            r.metrics.max_cross_track_m <= 1.0 && r.metrics.halted);
   // Out-of-range options are the search's InvalidArgument, naming the field.
   SynthesisOptions bad;
   bad.follow_tolerance_m = 0;
@@ -175,6 +191,14 @@ TEST(PathOutcomeTest, ChecksInTheDocumentedOrder) {
   EXPECT_TRUE(Followed(Outcome::kGuard));
   m.max_cross_track_m = 1.5;
   EXPECT_EQ(PathOutcome(s, m, o), Outcome::kCannotFollow);
+  // Near the line everywhere but a point of it far from the walk (a part
+  // left out): did not follow either.
+  m.max_cross_track_m = 0.1;
+  m.max_path_miss_m = 1.5;
+  EXPECT_EQ(PathOutcome(s, m, o), Outcome::kCannotFollow);
+  m.max_path_miss_m = 0.5;
+  EXPECT_EQ(PathOutcome(s, m, o), Outcome::kGuard);
+  m.max_cross_track_m = 1.5;
   s.cancelled = true;
   EXPECT_EQ(PathOutcome(s, m, o), Outcome::kCancelled);
   s = {};
