@@ -151,7 +151,13 @@ int main(int argc, char** argv) {
                  "host:port for the Prometheus /metrics page over plain "
                  "HTTP (default: none; e.g. 127.0.0.1:9464, or "
                  "0.0.0.0:9464 in a container)");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help prints and exits 0; any other parse error (an unknown flag, a
+    // value out of range or of the wrong type) is invalid input: exit 2.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
 
   // --graphs alone serves exactly those files: no build needs mocap.
   if (builds.empty() && !o.graphs_dir.empty()) o.builds.clear();

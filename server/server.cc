@@ -14,6 +14,8 @@
 #include <cmath>
 #include <thread>
 
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
@@ -36,9 +38,32 @@ int Millis(double seconds) {
   return static_cast<int>(std::lround(std::min(seconds, 2e6) * 1000));
 }
 
+// A host:port address's port is a number in [0, 65535] (gRPC would take
+// 99999 modulo 65536 and listen elsewhere without a word); unix: sockets have
+// none.
+absl::Status CheckPort(const char* flag, const std::string& address) {
+  if (absl::StartsWith(address, "unix:")) return absl::OkStatus();
+  const std::size_t colon = address.rfind(':');
+  const std::string port =
+      colon == std::string::npos ? "" : address.substr(colon + 1);
+  int value = -1;
+  if (port.empty() || port.size() > 5 ||
+      !std::all_of(port.begin(), port.end(),
+                   [](char c) { return c >= '0' && c <= '9'; }) ||
+      !absl::SimpleAtoi(port, &value) || value > 65535) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(flag, " '", address,
+                     "': expected host:port with a port in [0, 65535]"));
+  }
+  return absl::OkStatus();
+}
+
 absl::Status ValidateOptions(const Server::Options& o) {
   MG_RETURN_IF_ERROR(ValidateLimits(o.limits));
   if (o.listen.empty()) return absl::InvalidArgumentError("--listen is empty");
+  MG_RETURN_IF_ERROR(CheckPort("--listen", o.listen));
+  if (!o.metrics_listen.empty())
+    MG_RETURN_IF_ERROR(CheckPort("--metrics-listen", o.metrics_listen));
   if (o.tls_cert_file.empty() != o.tls_key_file.empty()) {
     return absl::InvalidArgumentError(
         "--tls-cert and --tls-key must be given together");

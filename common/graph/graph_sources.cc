@@ -153,6 +153,12 @@ MocapLoadOptions MocapOptionsFor(const GraphSourceOptions& o) {
 }
 
 absl::StatusOr<GraphSources> LoadGraphSources(const GraphSourceOptions& o) {
+  if (!(o.fps == 0 || (o.fps >= 1 && o.fps <= 1000))) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("frame rate ", o.fps,
+                     " Hz (--fps): expected 0 (keep the source rate) or "
+                     "[1, 1000]"));
+  }
   std::vector<std::string> paths{o.data_dir};
   MG_ASSIGN_OR_RETURN(MocapCollection m, LoadMocap(paths, MocapOptionsFor(o)));
   return GraphSourcesFromMocap(std::move(m), o);

@@ -301,6 +301,20 @@ std::string MocapDataDirectory() {
 
 absl::StatusOr<MocapCollection> LoadMocap(std::span<const std::string> paths,
                                           const MocapLoadOptions& options) {
+  // Rates and units as given on a command line: NaN and negatives are not
+  // "guess" or "the default".
+  if (!(options.amc_frame_rate_hz >= 1 && options.amc_frame_rate_hz <= 1000)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("AMC frame rate ", options.amc_frame_rate_hz,
+                     " Hz (--amc-fps): expected [1, 1000]"));
+  }
+  if (!(options.bvh_metres_per_unit >= 0 &&
+        options.bvh_metres_per_unit <= 1000)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "BVH scale ", options.bvh_metres_per_unit,
+        " metres per unit (--bvh-scale): expected 0 (guess each file's unit) "
+        "or a positive number up to 1000"));
+  }
   std::vector<std::string> files, explicit_asfs;
   MG_RETURN_IF_ERROR(
       ExpandPaths(paths, options.max_files, &files, &explicit_asfs));

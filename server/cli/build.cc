@@ -59,9 +59,11 @@ std::string KernelLine(const std::string& used) {
                          absl::StrJoin(SupportedKernelTargets(), ", "));
 }
 
-int Fail(const absl::Status& s, int code = 1) {
+// Exit 2 for invalid input (a value out of range, a file whose contents are
+// invalid), 1 for anything else, unless `code` says.
+int Fail(const absl::Status& s, int code = 0) {
   std::fprintf(stderr, "motiongraph build: %s\n", s.ToString().c_str());
-  return code;
+  return code != 0 ? code : ExitCodeOf(s);
 }
 
 int RunShard(const BuildArgs& args, int shard, int shards,
@@ -105,9 +107,7 @@ int RunBuild(BuildArgs& args, std::vector<std::string> tokens) {
   if (absl::Status s = EnsureParentDirectory(args.out); !s.ok()) return Fail(s);
   auto in = LoadBuildInputs(args.inputs);
   if (!in.ok()) {
-    return Fail(
-        in.status(),
-        in.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1);
+    return Fail(in.status());
   }
   times.read = watch.Lap();
   auto bar = std::make_shared<ProgressBar>();

@@ -19,6 +19,12 @@ namespace motiongraph::cli {
 // Returns the process exit code.
 using Runner = std::function<int()>;
 
+// The exit code of a failed verb: 2 for invalid input (InvalidArgument: a
+// value out of range, a file whose contents are invalid), 1 otherwise.
+inline int ExitCodeOf(const absl::Status& s) {
+  return s.code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
+}
+
 void RegisterInspect(CLI::App& app, Runner& run);
 void RegisterBuild(CLI::App& app, Runner& run);   // build, build --shard
 void RegisterMerge(CLI::App& app, Runner& run);   // merge of shard parts

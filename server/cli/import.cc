@@ -267,7 +267,7 @@ int RunImport(ImportArgs& a) {
   if (!m.ok()) {
     std::fprintf(stderr, "motiongraph import: %s\n",
                  m.status().ToString().c_str());
-    return 1;
+    return ExitCodeOf(m.status());
   }
   int with_clips = 0;
   for (const MocapGroup& g : m->groups) with_clips += !g.clips.empty();

@@ -53,7 +53,7 @@ int RunInspect(const InspectArgs& args) {
   if (!loaded.ok()) {
     std::fprintf(stderr, "motiongraph inspect: %s\n",
                  loaded.status().ToString().c_str());
-    return 1;
+    return ExitCodeOf(loaded.status());
   }
   const MocapCollection& m = *loaded;
   if (args.json) std::printf("{\"skeletons\": [");

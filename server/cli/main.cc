@@ -17,6 +17,12 @@ int main(int argc, char** argv) {
   motiongraph::cli::RegisterImport(app, run);
   motiongraph::cli::RegisterSynth(app, run);
   motiongraph::cli::RegisterSweep(app, run);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help prints and exits 0; any other parse error (an unknown flag, a
+    // value out of range or of the wrong type) is invalid input: exit 2.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
   return run ? run() : 1;
 }

@@ -102,7 +102,7 @@ absl::Status CollectWaiting(const MergeArgs& a, PartSet& set) {
 
 int Fail(const absl::Status& s) {
   std::fprintf(stderr, "motiongraph merge: %s\n", s.ToString().c_str());
-  return 1;
+  return ExitCodeOf(s);
 }
 
 // The build's inputs from the arguments stored in the first part.

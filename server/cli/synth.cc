@@ -34,7 +34,7 @@ struct SynthArgs {
 
 int Fail(const char* verb, const absl::Status& s) {
   std::fprintf(stderr, "motiongraph %s: %s\n", verb, s.ToString().c_str());
-  return s.code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
+  return ExitCodeOf(s);
 }
 
 std::string OutcomeLine(const SynthesisMetrics& m) {

@@ -76,6 +76,29 @@ class CliTest(unittest.TestCase):
         self.assertEqual(r.returncode, 3)
         self.assertIn("outcome", r.stdout)
 
+    def test_invalid_input_exits_2_naming_it(self):
+        # Command-line errors (CLI11's own codes were 104-114) and values out
+        # of range (some exited 1, some were silently taken as "the default").
+        for args, says in [
+                (["synth", "--graph", GRAPH, "--line", "4", "--keep", "0"],
+                 "--keep"),
+                (["synth", "--graph", GRAPH, "--bogus"], "--bogus"),
+                (["synth", "--graph", GRAPH, "--circle", "abc"], "--circle"),
+                (["synth", "--line", "4"], "--graph"),
+                (["build", "--data", os.path.join(DATA, "16"), "--clips",
+                  "16_15", "--fps", "-30", "--out",
+                  os.path.join(WORK, "x.mgraph")], "--fps"),
+                (["build", "--data", os.path.join(DATA, "16"), "--clips",
+                  "16_15", "--bvh-scale", "nan", "--out",
+                  os.path.join(WORK, "x.mgraph")], "--bvh-scale"),
+                (["build", "--data", os.path.join(DATA, "16"), "--clips",
+                  "16_15", "--window", "0", "--out",
+                  os.path.join(WORK, "x.mgraph")], "window 0")]:
+            r = run(*args)
+            self.assertEqual(r.returncode, 2, (args, r.stderr))
+            self.assertIn(says, r.stderr + r.stdout, args)
+        self.assertEqual(run("synth", "--help").returncode, 0)
+
     def test_cost_to_go_changes_the_search_and_still_reaches_the_end(self):
         _, plain = self.synth("--figure-eight", "3")
         _, m = self.synth("--figure-eight", "3", "--cost-to-go", "0.5")

@@ -11,6 +11,7 @@
 #include "server/graph_loader.h"
 #include "server/graph_registry.h"
 #include "server/proto_convert.h"
+#include "server/server.h"
 #include "server/status_convert.h"
 #include "server/stream_queue.h"
 #include "server/worker_pool.h"
@@ -316,6 +317,24 @@ TEST(ProtoConvertTest, ThinsHeaderPathsToTenCentimetres) {
   ASSERT_EQ(out.size(), 12);  // 0, 0.1, ..., 1.0, and the end 1.05.
   EXPECT_NEAR(out.Get(1).z_m(), 0.1, 1e-12);
   EXPECT_NEAR(out.Get(11).z_m(), 1.05, 1e-12);
+}
+
+TEST(ServerOptionsTest, APortOutsideItsRangeIsRefusedNamingTheFlag) {
+  // gRPC took port 99999 modulo 65536 and listened on 34463 without a word.
+  for (const char* listen :
+       {"127.0.0.1:99999", "127.0.0.1:", "localhost", "127.0.0.1:5x"}) {
+    Server server;
+    Server::Options o;
+    o.listen = listen;
+    EXPECT_STATUS(server.Start(o), absl::StatusCode::kInvalidArgument,
+                  absl::StrCat("--listen '", listen, "'"));
+  }
+  Server server;
+  Server::Options o;
+  o.listen = "127.0.0.1:0";
+  o.metrics_listen = "127.0.0.1:70000";
+  EXPECT_STATUS(server.Start(o), absl::StatusCode::kInvalidArgument,
+                "--metrics-listen '127.0.0.1:70000'");
 }
 
 }  // namespace
