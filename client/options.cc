@@ -36,8 +36,8 @@ std::optional<ClientOptions> ParseClientOptions(int argc, char** argv,
       "the character walk it. With --screenshot it runs headless: renders, "
       "saves a PNG and "
       "exits (codes: 0 ok, 1 usage, 2 graphics, 3 server unreachable, 4 "
-      "synthesis failed, "
-      "5 timeout, 6 cannot write the PNG)."};
+      "synthesis failed, 5 timeout, 6 cannot write the PNG, 7 with "
+      "--wait-summary: the walk did not follow the path)."};
   app.add_option("--server", o.connection.address, "Server address host:port")
       ->capture_default_str();
   app.add_flag("--tls", o.connection.use_tls, "Connect with TLS");

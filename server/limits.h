@@ -18,8 +18,10 @@ struct ServerLimits {
   int max_path_points = 10000;       // --max-path-points (input polyline)
   double max_path_length_m = 200.0;  // --max-path-length-m
   // --max-motion-s: motion generated per request (RandomWalk seconds; the
-  // Synthesize search stops there and the summary says motion_cap).
-  double max_motion_s = 120.0;
+  // Synthesize search stops there and the summary says motion_cap). 300 s
+  // lets a walk at 0.67 m/s finish the longest path accepted (at 120 s,
+  // paths over about 140 m were accepted and then stopped at the cap).
+  double max_motion_s = 300.0;
   int max_frames = 15000;      // --max-frames: the same cap in frames
   double max_horizon_s = 4.0;  // --max-horizon-s: search depth n
   int max_streams = 64;        // --max-streams: concurrent streaming calls

@@ -15,9 +15,9 @@
 namespace motiongraph::server {
 namespace {
 
-// Coordinates beyond this are certainly a client bug (and would lose float
-// precision in the frames).
-constexpr double kMaxCoordinateM = 1e5;
+// Coordinates beyond kMaxPathCoordinateM (path.h) are refused here with the
+// field named, before Path::FromPolyline would.
+constexpr double kMaxCoordinateM = kMaxPathCoordinateM;
 
 using absl::InvalidArgumentError;
 using absl::ResourceExhaustedError;
@@ -29,8 +29,9 @@ absl::Status CheckCoordinate(int i, const char* field, double v) {
         StrCat("path[", i, "].", field, " is not finite (", v, ")"));
   }
   if (std::fabs(v) > kMaxCoordinateM) {
-    return InvalidArgumentError(
-        StrCat("path[", i, "].", field, " ", v, " m is outside [-1e5, 1e5] m"));
+    return InvalidArgumentError(StrCat("path[", i, "].", field, " ", v,
+                                       " m is outside [-", kMaxCoordinateM,
+                                       ", ", kMaxCoordinateM, "] m"));
   }
   return absl::OkStatus();
 }

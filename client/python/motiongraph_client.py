@@ -144,6 +144,11 @@ def read_path_file(path):
             text = f.read()
     except UnicodeDecodeError as e:
         raise InvalidInput("%s: not UTF-8 text (%s)" % (path, e.reason))
+    if text.startswith("\ufeff"):  # A byte-order mark, as spreadsheets write.
+        text = text[1:]
+    if not path.lower().endswith((".json", ".csv")):
+        raise InvalidInput("%s: expected a .json or .csv path file (as motiongraph synth "
+                           "--path)" % path)
     labels = []
     if path.lower().endswith(".json"):
         try:
@@ -168,6 +173,8 @@ def read_path_file(path):
                             for v in p)):
                 raise InvalidInput("%s: points[%d]: expected [x, z] numbers, got %r"
                                    % (path, i, p))
+            if not all(math.isfinite(v) for v in p):
+                raise InvalidInput("%s: points[%d]: %r is not finite" % (path, i, p))
             out.append((float(p[0]), float(p[1])))
         if not isinstance(labels, list):
             raise InvalidInput('%s: "labels" must be a list, one per segment' % path)
@@ -188,9 +195,12 @@ def read_path_file(path):
             raise InvalidInput('%s:%d: expected "x,z" or "x,z,label", got %d field(s)'
                                % (path, n, len(fields)))
         try:
-            out.append((float(fields[0]), float(fields[1])))
+            x, z = float(fields[0]), float(fields[1])
         except ValueError:
             raise InvalidInput("%s:%d: expected numbers, got %r" % (path, n, line))
+        if not (math.isfinite(x) and math.isfinite(z)):
+            raise InvalidInput("%s:%d: %r is not finite" % (path, n, line.strip()))
+        out.append((x, z))
         # A label names the segment ending at its row.
         if len(fields) == 3 and fields[2] and len(out) > 1:
             labels.append(fields[2])
@@ -433,7 +443,15 @@ def follow(args, stub, points):
     return report(header, frames, summary, timing)
 
 
+# The largest circle asked for (metres): 6.3 km round, beyond any server's
+# path length limit; larger radii would only build a huge list of points.
+MAX_CIRCLE_RADIUS_M = 1000.0
+
+
 def cmd_circle(args, stub):
+    if not (math.isfinite(args.radius) and 0 < args.radius <= MAX_CIRCLE_RADIUS_M):
+        raise InvalidInput("--radius %r: expected metres in (0, %g]"
+                           % (args.radius, MAX_CIRCLE_RADIUS_M))
     return follow(args, stub, circle_path(args.radius))
 
 
@@ -466,45 +484,88 @@ def load_timeline(path):
     "velocity": [x, z] (m/s, world floor frame) or "heading_deg" (from +Z towards
     +X) with "speed" (m/s), or "stop": true; optional "facing_deg" and "label".
     """
-    with open(path) as f:
-        doc = json.load(f)
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    try:
+        doc = json.loads(text)
+    except ValueError as e:
+        raise InvalidInput("%s: not JSON: %s" % (path, e))
+    if not isinstance(doc, dict):
+        raise InvalidInput('%s: expected {"inputs": [...], ...}, got %s'
+                           % (path, type(doc).__name__))
+    unknown = sorted(set(doc) - {"graph", "duration_s", "options", "inputs"})
+    if unknown:
+        raise InvalidInput('%s: unknown key "%s", expected "graph", "duration_s", "options" '
+                           'or "inputs"' % (path, unknown[0]))
+    if not isinstance(doc.get("inputs", []), list) or \
+            not isinstance(doc.get("options", {}), dict):
+        raise InvalidInput('%s: "inputs" must be a list and "options" an object' % path)
+
+    def number(i, key, value, low=None):
+        """inputs[i].key as a finite float (at least `low`), else InvalidInput."""
+        try:
+            v = float(value)
+        except (TypeError, ValueError):
+            v = float("nan")
+        if isinstance(value, bool) or not math.isfinite(v) or (low is not None and v < low):
+            raise InvalidInput("%s: inputs[%d].%s %r: expected a finite number%s"
+                               % (path, i, key, value, "" if low is None else " >= %g" % low))
+        return v
     inputs = []
     for i, item in enumerate(doc.get("inputs", [])):
+        if not isinstance(item, dict):
+            raise InvalidInput("%s: inputs[%d]: expected an object, got %r" % (path, i, item))
         if "t" not in item:
-            raise RuntimeError("%s: inputs[%d] has no \"t\"" % (path, i))
+            raise InvalidInput("%s: inputs[%d] has no \"t\"" % (path, i))
         inp = pb.SteerInput(sequence=i + 1, label=item.get("label", ""))
         if item.get("stop"):
             vx, vz = 0.0, 0.0
         elif "velocity" in item:
-            vx, vz = (float(v) for v in item["velocity"])
+            v = item["velocity"]
+            if not (isinstance(v, list) and len(v) == 2):
+                raise InvalidInput("%s: inputs[%d].velocity: expected [x, z] m/s, got %r"
+                                   % (path, i, v))
+            vx, vz = number(i, "velocity[0]", v[0]), number(i, "velocity[1]", v[1])
         elif "heading_deg" in item:
-            a = math.radians(float(item["heading_deg"]))
-            speed = float(item.get("speed", 1.3))
+            a = math.radians(number(i, "heading_deg", item["heading_deg"]))
+            # A negative speed would walk the other way: give the heading.
+            speed = number(i, "speed", item["speed"], 0.0) if "speed" in item else 1.3
             vx, vz = speed * math.sin(a), speed * math.cos(a)
         else:
-            raise RuntimeError("%s: inputs[%d] needs velocity, heading_deg or stop"
+            raise InvalidInput("%s: inputs[%d] needs velocity, heading_deg or stop"
                                % (path, i))
         inp.velocity_m_s.x, inp.velocity_m_s.z = vx, vz
         if "facing_deg" in item:
-            a = math.radians(float(item["facing_deg"]))
+            a = math.radians(number(i, "facing_deg", item["facing_deg"]))
             inp.facing.x, inp.facing.z = math.sin(a), math.cos(a)
-        inputs.append((float(item["t"]), inp))
+        inputs.append((number(i, "t", item["t"], 0.0), inp))
     inputs.sort(key=lambda ti: ti[0])
     last = inputs[-1][0] if inputs else 0.0
-    return doc, inputs, float(doc.get("duration_s", last + 3.0))
+    duration_s = doc.get("duration_s", last + 3.0)
+    if not (isinstance(duration_s, (int, float)) and not isinstance(duration_s, bool)
+            and math.isfinite(duration_s) and duration_s > 0):
+        raise InvalidInput("%s: duration_s %r: expected seconds > 0" % (path, duration_s))
+    return doc, inputs, float(duration_s)
 
 
-def steer_options(doc):
+def steer_options(doc, path=""):
     o = pb.SteerOptions()
     for key, value in doc.get("options", {}).items():
-        if key == "planner":
-            o.planner = pb.SteerOptions.Planner.Value(value)
-        elif key == "labels":
-            o.labels.extend(value)
-        elif key == "start_position":
-            o.start_position.x_m, o.start_position.z_m = value
-        else:
-            setattr(o, key, value)
+        try:
+            if key == "planner":
+                o.planner = pb.SteerOptions.Planner.Value(value)
+            elif key == "labels":
+                o.labels.extend(value)
+            elif key == "start_position":
+                o.start_position.x_m, o.start_position.z_m = value
+            elif key in pb.SteerOptions.DESCRIPTOR.fields_by_name:
+                setattr(o, key, value)
+            else:
+                raise InvalidInput('%s: options: unknown key "%s", expected one of %s'
+                                   % (path, key, ", ".join(sorted(
+                                       pb.SteerOptions.DESCRIPTOR.fields_by_name))))
+        except (TypeError, ValueError, AttributeError) as e:
+            raise InvalidInput("%s: options.%s %r: %s" % (path, key, value, e))
     return o
 
 
@@ -595,7 +656,8 @@ def cmd_steer(args, stub):
     import threading
 
     start = pb.SteerStart(graph=args.graph or doc.get("graph") or first_graph(args, stub),
-                          options=steer_options(doc), client_tag="python-example")
+                          options=steer_options(doc, args.timeline),
+                          client_tag="python-example")
     if inputs and inputs[0][0] <= 0.0:
         start.input.CopyFrom(inputs[0][1])
         inputs_to_send = inputs[1:]
@@ -732,6 +794,20 @@ def cmd_health(args, channel):
     return 0 if name == "SERVING" else 1
 
 
+def positive_seconds(text):
+    v = float(text)
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError("%r: expected seconds > 0" % text)
+    return v
+
+
+def seed_number(text):
+    v = int(text)
+    if not 0 <= v < 2 ** 64:
+        raise argparse.ArgumentTypeError("%r: expected 0 to 2^64 - 1" % text)
+    return v
+
+
 def add_motion_flags(p):
     p.add_argument("--no-cleanup", action="store_true",
                    help="leave foot skating in (no footskate cleanup)")
@@ -746,7 +822,8 @@ def main():
     parser.add_argument("--token-file", default="", help="File holding the bearer token")
     parser.add_argument("--tls-ca", default="", help="PEM root certificate: use TLS")
     parser.add_argument("--tls-server-name", default="", help="Override the TLS name")
-    parser.add_argument("--timeout", type=float, default=60.0, help="Deadline, seconds")
+    parser.add_argument("--timeout", type=positive_seconds, default=60.0,
+                        help="Deadline, seconds (> 0); a call past it ends cancelled, exit 6")
     verbs = parser.add_subparsers(dest="verb", required=True)
     verbs.add_parser("list", help="Graphs on the server")
     graph_help = "graph name (default: the first the server lists)"
@@ -771,13 +848,16 @@ def main():
     p = verbs.add_parser("random", help="Seeded random walk; write BVH or JSON")
     p.add_argument("--graph", default="", help=graph_help)
     p.add_argument("--seconds", type=float, default=10.0)
-    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--seed", type=seed_number, default=1, help="0 to 2^64 - 1")
     p.add_argument("--out", default="")
     add_motion_flags(p)
     p = verbs.add_parser("steer", help="Drive a character live from a JSON timeline of "
                          "inputs (time -> velocity/label); write BVH or JSON and the "
                          "measured response times")
-    p.add_argument("timeline", help="timeline.json (see load_timeline)")
+    p.add_argument("timeline", help='timeline.json: {"duration_s": S, "options": {...}, '
+                   '"inputs": [{"t": s, "heading_deg": d, "speed": m/s} | {"t": s, '
+                   '"velocity": [x, z]} | {"t": s, "stop": true}, ...]}, optional '
+                   '"facing_deg" and "label" per input, "graph" (README "Steering")')
     p.add_argument("--graph", default="", help=graph_help + "; overrides the timeline's")
     p.add_argument("--out", default="", help="OUT.bvh or OUT.json")
     p.add_argument("--report", default="", help="write the response times as JSON here")
@@ -796,8 +876,13 @@ def main():
                 "stats": cmd_stats}[args.verb](args, stub)
     except grpc.RpcError as e:
         print("motiongraph_client: %s: %s" % (e.code().name, e.details()), file=sys.stderr)
-        # As motiongraph synth: invalid input 2, any other error 1.
-        return 2 if e.code() == grpc.StatusCode.INVALID_ARGUMENT else 1
+        # As motiongraph synth: invalid input 2, a call past its deadline or
+        # cancelled 6 (the outcome "cancelled"), any other error 1.
+        if e.code() == grpc.StatusCode.INVALID_ARGUMENT:
+            return 2
+        if e.code() in (grpc.StatusCode.DEADLINE_EXCEEDED, grpc.StatusCode.CANCELLED):
+            return 6
+        return 1
     except InvalidInput as e:
         print("motiongraph_client: %s" % e, file=sys.stderr)
         return 2

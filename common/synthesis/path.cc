@@ -110,6 +110,15 @@ absl::StatusOr<Path> Path::FromPolyline(std::span<const glm::dvec2> points,
       return absl::InvalidArgumentError(absl::StrCat(
           "path point ", i, " (", p.x, ", ", p.y, ") is not finite"));
     }
+    if (std::fabs(p.x) > kMaxPathCoordinateM ||
+        std::fabs(p.y) > kMaxPathCoordinateM) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "path point ", i, " (", p.x, ", ", p.y, ") is more than ",
+          kMaxPathCoordinateM,
+          " m from the origin on an axis (coordinates are metres: in "
+          "centimetres or millimetres, divide by 100 or 1000; far offsets lose "
+          "precision in the frames: move the path near the origin)"));
+    }
     if (!poly.empty()) {
       const double d = glm::distance(poly.back(), p);
       if (d == 0.0) continue;

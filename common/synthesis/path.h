@@ -27,6 +27,12 @@ struct PathLabel {
   std::string label;
 };
 
+// Path coordinates beyond this many metres from the origin are refused: the
+// motion's root is stored in float, whose step there is already about a
+// millimetre (at 1e6 m the cleanup's IK missed by 14 cm), and such numbers
+// are usually another unit or a client bug.
+inline constexpr double kMaxPathCoordinateM = 1e4;
+
 struct PathLimits {
   int max_points = 100000;        // input polyline points
   double max_length_m = 10000.0;  // total polyline length
@@ -38,7 +44,8 @@ class Path {
   // Resamples `points` (a polyline in metres) at `spacing_m` (seed Algorithm 2,
   // but exact: points are placed along the polyline by arc length, corners
   // included). Consecutive duplicate points are dropped. InvalidArgument naming
-  // the point index for NaN/inf coordinates, fewer than 2 distinct points,
+  // the point index for NaN/inf coordinates or ones beyond
+  // kMaxPathCoordinateM, fewer than 2 distinct points,
   // length outside the limits, or a bad spacing.
   static absl::StatusOr<Path> FromPolyline(std::span<const glm::dvec2> points,
                                            double spacing_m = 0.01,

@@ -24,6 +24,7 @@
 #include <numeric>
 
 #include "absl/status/status.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "common/base/file_io.h"
@@ -200,6 +201,8 @@ void AppendLoop(double r, double sign, int n, std::vector<glm::dvec2>& out) {
 absl::StatusOr<PathFile> ParsePathJson(absl::string_view label,
                                        absl::string_view text,
                                        const PathLimits& limits) {
+  // A UTF-8 byte-order mark (spreadsheets write one) is not part of the text.
+  absl::ConsumePrefix(&text, "\xEF\xBB\xBF");
   MG_ASSIGN_OR_RETURN(JsonValue root, ParseJson(label, text));
   PathFile file;
   if (root.type() == JsonValue::Type::kArray) {
@@ -243,6 +246,8 @@ absl::StatusOr<PathFile> ParsePathJson(absl::string_view label,
 absl::StatusOr<PathFile> ParsePathCsv(absl::string_view label,
                                       absl::string_view text,
                                       const PathLimits& limits) {
+  // A UTF-8 byte-order mark (spreadsheets write one) is not part of the text.
+  absl::ConsumePrefix(&text, "\xEF\xBB\xBF");
   LineScanner scanner(label, text);
   PathFile file;
   bool first = true, labelled = false;

@@ -14,6 +14,7 @@
 #include "common/synthesis/synthesis.h"
 #include "server/cli/commands.h"
 #include "server/cli/paths.h"
+#include "server/cli/progress_bar.h"
 #include "server/cli/search_flags.h"
 
 namespace motiongraph::cli {
@@ -148,15 +149,42 @@ int Finish(const char* verb, const SynthArgs& args, const MotionGraph& g,
   return code;
 }
 
+// Paths longer than this get a units warning, and from kProgressPathM on a
+// progress bar (metres).
+constexpr double kLongPathM = 1000;
+constexpr double kProgressPathM = 100;
+
 int RunSynth(const SynthArgs& args) {
   auto graph = ReadGraphFile(args.graph);
   if (!graph.ok()) return Fail("synth", graph.status());
   SearchOptions search = args.search;
   auto path = MakePath(args.path, &search.path_labels);
   if (!path.ok()) return Fail("synth", path.status());
+  // A path longer than a walk across a town is more likely in centimetres
+  // or millimetres than in metres: say so before hours of motion.
+  if (!args.quiet && path->length_m() > kLongPathM) {
+    std::fprintf(stderr,
+                 "motiongraph synth: warning: the path is %.0f m long "
+                 "(coordinates are metres; in centimetres or millimetres, "
+                 "divide them by 100 or 1000)\n",
+                 path->length_m());
+  }
   const PreparedGraph prepared =
       PrepareGraph(*std::move(graph), args.trajectory_s);
-  auto result = SynthesizePath(prepared, *path, search, args.synthesis);
+  // Long work shows progress (stderr): paths of 100 m and more.
+  std::unique_ptr<ProgressBar> bar;
+  if (!args.quiet && path->length_m() >= kProgressPathM)
+    bar = std::make_unique<ProgressBar>();
+  MotionChunkCallback progress;
+  if (bar != nullptr) {
+    progress = [&bar](const MotionChunk& chunk) {
+      bar->Update("synthesis (share of the path walked)", chunk.progress);
+      return true;
+    };
+  }
+  auto result =
+      SynthesizePath(prepared, *path, search, args.synthesis, progress);
+  if (bar != nullptr) bar->Finish();
   if (!result.ok()) return Fail("synth", result.status());
   if (args.trajectory_s > 0 && !args.quiet) {
     const EdgeTracks raw = EdgeTracks::Build(prepared.graph, 0.0);

@@ -44,7 +44,7 @@ std::vector<BadSynthesis> BadSyntheses() {
     add("inf", r, C::INVALID_ARGUMENT, "path[1].z_m is not finite");
   }
   add("absurd coordinate", PathRequest({{0, 0}, {0, 1e9}}), C::INVALID_ARGUMENT,
-      "path[1].z_m 1e+09 m is outside [-1e5, 1e5] m");
+      "path[1].z_m 1e+09 m is outside [-10000, 10000] m");
   add("degenerate", PathRequest({{1, 1}, {1, 1}, {1, 1}}), C::INVALID_ARGUMENT,
       "path is degenerate");
   {

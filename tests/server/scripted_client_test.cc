@@ -110,9 +110,10 @@ TEST_F(ScriptedClientTest, PythonClientListsAndWritesACircleBvh) {
 }
 
 // Your own path from a file, JSON or CSV (comments and all) as `motiongraph
-// synth` reads them: the same walk either way; a NaN is the server's
-// INVALID_ARGUMENT naming the point (exit 2, invalid input), a file that is
-// not there a clear error (exit 1).
+// synth` reads them: the same walk either way; a NaN is invalid input naming
+// the file and line (exit 2), a file that is not there a clear error (exit 1);
+// and bad numbers or timelines elsewhere are named too (exit 2, no
+// traceback).
 TEST_F(ScriptedClientTest, PythonClientFollowsAPathFileOfYourOwn) {
   StartDefaultServer();
   ScratchDir dir("python-path");
@@ -134,14 +135,30 @@ TEST_F(ScriptedClientTest, PythonClientFollowsAPathFileOfYourOwn) {
       absl::StrCat(": ", bvh.clip.num_frames(), " frames");
   EXPECT_THAT(csv.output, ::testing::HasSubstr(frames));
   const CommandResult nan = Python("path " + dir.File("nan.csv"));
-  EXPECT_EQ(nan.exit_code, 2);  // Invalid input, as synth.
-  EXPECT_THAT(nan.output, ::testing::HasSubstr(
-                              "INVALID_ARGUMENT: path[1].z_m is not finite"));
+  EXPECT_EQ(nan.exit_code, 2);  // Invalid input, as synth, with file and line.
+  EXPECT_THAT(nan.output, ::testing::HasSubstr("nan.csv:2:"));
+  EXPECT_THAT(nan.output, ::testing::HasSubstr("is not finite"));
   const CommandResult missing = Python("path " + dir.File("missing.json"));
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_THAT(missing.output, ::testing::HasSubstr("missing.json"));
   EXPECT_THAT(missing.output,
               ::testing::Not(::testing::HasSubstr("Traceback")));
+  // A circle of 1e9 m once built 6e10 points until the kernel killed it.
+  ASSERT_OK(WriteFileAtomically(dir.File("bad.json"),
+                                "{\"inputs\": [{\"t\": 0, \"heading_deg\": "
+                                "0, \"speed\": -2}]}"));
+  ASSERT_OK(WriteFileAtomically(dir.File("empty.json"), ""));
+  for (const auto& [verb, says] :
+       std::vector<std::pair<std::string, std::string>>{
+           {"circle --radius 1e9", "--radius 1000000000.0: expected metres"},
+           {"circle --radius nan", "--radius nan"},
+           {"steer " + dir.File("bad.json"), "inputs[0].speed -2"},
+           {"steer " + dir.File("empty.json"), "empty.json: not JSON"}}) {
+    const CommandResult r = Python(verb);
+    EXPECT_EQ(r.exit_code, 2) << verb << ": " << r.output;
+    EXPECT_THAT(r.output, ::testing::HasSubstr(says)) << verb;
+    EXPECT_THAT(r.output, ::testing::Not(::testing::HasSubstr("Traceback")));
+  }
 }
 
 // The container image's HEALTHCHECK command: exit 0 SERVING, 2 when nothing

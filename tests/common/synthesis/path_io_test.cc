@@ -75,6 +75,15 @@ TEST(PathIoTest, ParsesCsvWithHeaderCrlfAndLabels) {
   EXPECT_EQ(l.labels, (std::vector<std::string>{"walk", "run"}));
 }
 
+TEST(PathIoTest, AByteOrderMarkIsNotPartOfTheText) {
+  // Spreadsheets write one before the header ("\xEF\xBB\xBFx" was read as
+  // the first field and refused).
+  ASSERT_OK_AND_ASSIGN(PathFile c, Csv("\xEF\xBB\xBFx,z\n0,0\n0,2\n"));
+  EXPECT_EQ(c.points, (std::vector<V>{{0, 0}, {0, 2}}));
+  ASSERT_OK_AND_ASSIGN(PathFile j, Json("\xEF\xBB\xBF[[0, 0], [0, 2]]"));
+  EXPECT_EQ(j.points, (std::vector<V>{{0, 0}, {0, 2}}));
+}
+
 TEST(PathIoTest, ReadsFixtureFiles) {
   ASSERT_OK_AND_ASSIGN(PathFile j,
                        ReadPathFile(testing::FixturePath("paths/square.json")));

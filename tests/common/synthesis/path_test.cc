@@ -189,10 +189,17 @@ TEST(PathTest, RejectsBadPolylines) {
                 "fewer than 2 distinct points: all 3 points equal point 0");
   EXPECT_STATUS(Path::FromPolyline(P{{0, 0}, {0, 0.005}}), kBad,
                 "path length 0.005 m is below the minimum of 0.01 m");
+  EXPECT_STATUS(
+      Path::FromPolyline(P{{0, 0}, {0, 9000}, {9000, 9000}, {9000, 0}}), kBad,
+      "path length 27000 m is over the limit of 10000 m");
+  // Beyond 10 km from the origin on an axis: another unit, or so far out
+  // that the float frames lose millimetres.
   EXPECT_STATUS(Path::FromPolyline(P{{0, 0}, {0, 20000}}), kBad,
-                "path length 20000 m is over the limit of 10000 m");
+                "path point 1 (0, 20000) is more than 10000 m from the origin");
   EXPECT_STATUS(Path::FromPolyline(P{{-1e308, 0}, {1e308, 0}}), kBad,
-                "path length inf m is over the limit");
+                "path point 0 (-1e+308, 0) is more than 10000 m");
+  EXPECT_STATUS(Path::FromPolyline(P{{1e6, 1e6}, {1e6, 1e6 + 5}}), kBad,
+                "path point 0 (1e+06, 1e+06) is more than 10000 m");
   PathLimits few;
   few.max_points = 3;
   EXPECT_STATUS(
