@@ -201,9 +201,19 @@ absl::Status ParseThreshold(const std::string& spec, GraphBuildOptions& build) {
   if (spec == "auto") {
     build.accept = AcceptRule::kAuto;
   } else if (std::sscanf(spec.c_str(), "rms:%lf", &v) == 1) {
+    if (!(v > 0 && std::isfinite(v))) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "--threshold '%s': the RMS distance must be metres > 0", spec));
+    }
     build.accept = AcceptRule::kMaxRms;
     build.max_rms_m = v;
   } else if (std::sscanf(spec.c_str(), "best:%lf", &v) == 1) {
+    if (!(v > 0 && v <= 100)) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "--threshold '%s': the share of local minima kept must be a "
+          "percentage in (0, 100] (or a fraction in (0, 1])",
+          spec));
+    }
     build.accept = AcceptRule::kBestFraction;
     build.keep_fraction = v > 1.0 ? v / 100.0 : v;
   } else {

@@ -74,6 +74,16 @@ absl::Status ValidateOptions(const SearchOptions& o) {
   return absl::OkStatus();
 }
 
+// The graph's labels for a message: quoted, the unlabelled clips' empty label
+// as "(unlabelled)".
+std::string LabelList(const MotionGraph& g) {
+  return absl::StrJoin(
+      g.labels(), ", ", [](std::string* out, const std::string& l) {
+        absl::StrAppend(out,
+                        l.empty() ? "(unlabelled)" : absl::StrCat("'", l, "'"));
+      });
+}
+
 // Per label: whether `labels` asks for it (all when `labels` is empty).
 // InvalidArgument names a label the graph does not have.
 absl::StatusOr<std::vector<std::uint8_t>> WantedLabels(
@@ -83,8 +93,8 @@ absl::StatusOr<std::vector<std::uint8_t>> WantedLabels(
     const auto it = std::find(g.labels().begin(), g.labels().end(), want);
     if (it == g.labels().end()) {
       return absl::InvalidArgumentError(
-          absl::StrCat("label '", want, "' is not in the graph (it has: ",
-                       absl::StrJoin(g.labels(), ", "), ")"));
+          absl::StrCat("label '", want,
+                       "' is not in the graph (it has: ", LabelList(g), ")"));
     }
     ok[it - g.labels().begin()] = 1;
   }
@@ -468,9 +478,9 @@ absl::StatusOr<internal::LabelCosts> PlanLabels(const MotionGraph& g,
   for (const PathLabel& l : o.path_labels) {
     const auto it = std::find(g.labels().begin(), g.labels().end(), l.label);
     if (it == g.labels().end()) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "path label '", l.label, "' is not in the graph (it has: ",
-          absl::StrJoin(g.labels(), ", "), ")"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("path label '", l.label,
+                       "' is not in the graph (it has: ", LabelList(g), ")"));
     }
     // Arcs measured along a file's polyline may exceed the resampled path's
     // length slightly (its smooth parts are interpolated): 1% + 1 cm slack.

@@ -271,9 +271,11 @@ int RunImport(ImportArgs& a) {
   }
   int with_clips = 0;
   for (const MocapGroup& g : m->groups) with_clips += !g.clips.empty();
-  std::printf("%s: %zu clips, %d skeleton%s (%zu skeleton files)\n",
-              absl::StrJoin(a.paths, ", ").c_str(), m->clips.size(), with_clips,
-              with_clips == 1 ? "" : "s", m->skeletons.size());
+  std::printf("%s: %zu clip%s, %d skeleton%s (%zu skeleton file%s)\n",
+              absl::StrJoin(a.paths, ", ").c_str(), m->clips.size(),
+              m->clips.size() == 1 ? "" : "s", with_clips,
+              with_clips == 1 ? "" : "s", m->skeletons.size(),
+              m->skeletons.size() == 1 ? "" : "s");
   for (int g = 0; g < static_cast<int>(m->groups.size()); ++g) {
     if (!m->groups[g].clips.empty()) PrintGroup(*m, g, a);
   }

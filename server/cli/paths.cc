@@ -34,6 +34,17 @@ absl::StatusOr<std::vector<double>> Numbers(const std::string& flag,
   return out;
 }
 
+// One positive length in metres (a radius, a length).
+absl::StatusOr<double> Metres(const std::string& flag,
+                              const std::string& spec) {
+  MG_ASSIGN_OR_RETURN(std::vector<double> v, Numbers(flag, spec, 1, 1));
+  if (!(v[0] > 0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(flag, " ", spec, ": expected metres > 0"));
+  }
+  return v[0];
+}
+
 }  // namespace
 
 // The suite's path names, comma-separated.
@@ -76,8 +87,8 @@ void AddPathOptions(CLI::App* cmd, PathSpec& s) {
 
 absl::StatusOr<Path> MakePath(const PathSpec& s,
                               std::vector<PathLabel>* labels) {
-  const int given = !s.file.empty() + (s.circle_r != 0) + (s.line_l != 0) +
-                    (s.eight_r != 0) + !s.zigzag.empty() + !s.spiral.empty() +
+  const int given = !s.file.empty() + !s.circle_r.empty() + !s.line_l.empty() +
+                    !s.eight_r.empty() + !s.zigzag.empty() + !s.spiral.empty() +
                     !s.polygon.empty() + !s.suite.empty();
   if (given != 1) {
     return absl::InvalidArgumentError(
@@ -89,12 +100,15 @@ absl::StatusOr<Path> MakePath(const PathSpec& s,
     MG_ASSIGN_OR_RETURN(PathFile f, ReadPathFile(s.file));
     if (labels != nullptr) *labels = LabelStretches(f);
     points = std::move(f.points);
-  } else if (s.circle_r != 0) {
-    points = CirclePath(s.circle_r);
-  } else if (s.line_l != 0) {
-    points = LinePath(s.line_l);
-  } else if (s.eight_r != 0) {
-    points = FigureEightPath(s.eight_r);
+  } else if (!s.circle_r.empty()) {
+    MG_ASSIGN_OR_RETURN(const double r, Metres("--circle", s.circle_r));
+    points = CirclePath(r);
+  } else if (!s.line_l.empty()) {
+    MG_ASSIGN_OR_RETURN(const double l, Metres("--line", s.line_l));
+    points = LinePath(l);
+  } else if (!s.eight_r.empty()) {
+    MG_ASSIGN_OR_RETURN(const double r, Metres("--figure-eight", s.eight_r));
+    points = FigureEightPath(r);
   } else if (!s.zigzag.empty()) {
     MG_ASSIGN_OR_RETURN(std::vector<double> v,
                         Numbers("--zigzag", s.zigzag, 3, 3));

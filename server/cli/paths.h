@@ -16,7 +16,8 @@ namespace motiongraph::cli {
 
 struct PathSpec {
   std::string file;
-  double circle_r = 0, line_l = 0, eight_r = 0;
+  // Metres, as given (empty: not given).
+  std::string circle_r, line_l, eight_r;
   std::string zigzag;   // "leg_m,segments,angle_deg"
   std::string spiral;   // "r0_m,r1_m,turns"
   std::string polygon;  // "vertices,radius_m[,step]"

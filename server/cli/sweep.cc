@@ -211,9 +211,10 @@ int RunSweep(SweepArgs a) {
         rows.push_back(run("1", graph, glob, name, pts, "path", name,
                            GraphBuildOptions{}, search));
       }
-      md +=
-          Markdown(absl::StrCat("Table 1 — paths, ", graph, " (our defaults)"),
-                   "Path", rows);
+      md += Markdown(absl::StrCat("Table 1 — paths, ", graph,
+                                  " (library build options: rms:0.08, not "
+                                  "mirrored; default search)"),
+                     "Path", rows);
     }
   }
   const std::string walks = a.walk_clips;
