@@ -39,10 +39,12 @@ int Millis(double seconds) {
 }
 
 // A host:port address's port is a number in [0, 65535] (gRPC would take
-// 99999 modulo 65536 and listen elsewhere without a word); unix: sockets have
-// none.
+// 99999 modulo 65536 and listen elsewhere without a word); unix: and
+// unix-abstract: sockets have none.
 absl::Status CheckPort(const char* flag, const std::string& address) {
-  if (absl::StartsWith(address, "unix:")) return absl::OkStatus();
+  if (absl::StartsWith(address, "unix:") ||
+      absl::StartsWith(address, "unix-abstract:"))
+    return absl::OkStatus();
   const std::size_t colon = address.rfind(':');
   const std::string port =
       colon == std::string::npos ? "" : address.substr(colon + 1);

@@ -173,9 +173,13 @@ def read_path_file(path):
                             for v in p)):
                 raise InvalidInput("%s: points[%d]: expected [x, z] numbers, got %r"
                                    % (path, i, p))
-            if not all(math.isfinite(v) for v in p):
+            try:
+                x, z = float(p[0]), float(p[1])
+            except OverflowError:  # A JSON integer of hundreds of digits.
+                x = z = float("inf")
+            if not (math.isfinite(x) and math.isfinite(z)):
                 raise InvalidInput("%s: points[%d]: %r is not finite" % (path, i, p))
-            out.append((float(p[0]), float(p[1])))
+            out.append((x, z))
         if not isinstance(labels, list):
             raise InvalidInput('%s: "labels" must be a list, one per segment' % path)
         return out, [str(l) for l in labels]
@@ -484,7 +488,7 @@ def load_timeline(path):
     "velocity": [x, z] (m/s, world floor frame) or "heading_deg" (from +Z towards
     +X) with "speed" (m/s), or "stop": true; optional "facing_deg" and "label".
     """
-    with open(path, encoding="utf-8") as f:
+    with open(path, encoding="utf-8-sig") as f:  # A byte-order mark is skipped.
         text = f.read()
     try:
         doc = json.loads(text)
@@ -505,7 +509,7 @@ def load_timeline(path):
         """inputs[i].key as a finite float (at least `low`), else InvalidInput."""
         try:
             v = float(value)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             v = float("nan")
         if isinstance(value, bool) or not math.isfinite(v) or (low is not None and v < low):
             raise InvalidInput("%s: inputs[%d].%s %r: expected a finite number%s"
@@ -517,6 +521,9 @@ def load_timeline(path):
             raise InvalidInput("%s: inputs[%d]: expected an object, got %r" % (path, i, item))
         if "t" not in item:
             raise InvalidInput("%s: inputs[%d] has no \"t\"" % (path, i))
+        if not isinstance(item.get("label", ""), str):
+            raise InvalidInput("%s: inputs[%d].label %r: expected a motion kind, e.g. \"walk\""
+                               % (path, i, item["label"]))
         inp = pb.SteerInput(sequence=i + 1, label=item.get("label", ""))
         if item.get("stop"):
             vx, vz = 0.0, 0.0

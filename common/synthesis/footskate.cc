@@ -333,7 +333,9 @@ float FootskateCleaner::PivotOnHeldToe(const Clip& raw, int l, int f,
   const float pi = glm::pi<float>();
   const float d_max =
       std::min(g.reach, reach_at(std::max(0.0f, previous_bend_[l] - step)));
-  const float d_min = reach_at(std::min(pi, previous_bend_[l] + step));
+  // (Never above d_max, which the reach can lower.)
+  const float d_min =
+      std::min(d_max, reach_at(std::min(pi, previous_bend_[l] + step)));
   const glm::vec3 hip = pos_[leg.hip];
   const float d = glm::length(g.ankle - hip);
   if (d <= d_max && d >= d_min) return -1;

@@ -64,8 +64,10 @@ double DistanceToTrack(const std::vector<glm::dvec2>& track, glm::dvec2 q) {
   return std::sqrt(best2);
 }
 
-// SynthesisMetrics::max_path_miss_m.
-double MaxPathMiss(const Clip& motion, const Path& path) {
+}  // namespace
+
+double MaxPathMissM(const Clip& motion, const Path& path, double end_m) {
+  if (motion.num_frames() == 0) return 0;
   constexpr std::size_t kMaxTrack = 20000, kMaxSamples = 2000;
   const int n = motion.num_frames();
   const int stride = static_cast<int>((n + kMaxTrack - 1) / kMaxTrack);
@@ -75,19 +77,22 @@ double MaxPathMiss(const Clip& motion, const Path& path) {
     const glm::vec3& r = motion.root_positions[f];
     track.emplace_back(r.x, r.z);
   }
-  const glm::vec3& last = motion.root_positions[n - 1];
-  track.emplace_back(last.x, last.z);
+  const glm::vec3& final_root = motion.root_positions[n - 1];
+  track.emplace_back(final_root.x, final_root.z);
+  // The last end_m of the path is left to the halting rule.
+  const double last = std::max(0.0, path.length_m() - std::max(0.0, end_m));
   const double spacing =
-      std::max(0.05, path.length_m() / static_cast<double>(kMaxSamples));
+      std::max(0.05, last / static_cast<double>(kMaxSamples));
   double worst = 0;
   for (double arc = 0;; arc += spacing) {
-    const bool end = arc >= path.length_m();
-    worst = std::max(
-        worst, DistanceToTrack(track, path.At(end ? path.length_m() : arc)));
+    const bool end = arc >= last;
+    worst = std::max(worst, DistanceToTrack(track, path.At(end ? last : arc)));
     if (end) break;
   }
   return worst;
 }
+
+namespace {
 
 // Path error from the per-frame deviations, cross-track from the motion.
 void AddPathNumbers(const Clip& motion, const std::vector<double>& dev,
@@ -100,7 +105,6 @@ void AddPathNumbers(const Clip& motion, const std::vector<double>& dev,
       m.max_cross_track_m = std::max(m.max_cross_track_m, d);
     }
     m.rms_cross_track_m = std::sqrt(sum / motion.num_frames());
-    m.max_path_miss_m = MaxPathMiss(motion, *path);
   }
   for (double d : dev) {
     m.total_path_error_m2 += d;

@@ -85,12 +85,11 @@ struct SynthesisMetrics {
   // and largest, metres.
   double rms_cross_track_m = 0;
   double max_cross_track_m = 0;
-  // The other way round: the largest distance from a point of the path to
-  // the root's track (the polyline through every frame's root), metres: how
+  // The other way round (path synthesis): the largest distance from a point
+  // of the path to the root's track, metres (MaxPathMissM, the path's last
+  // halt radius left out: a walk may halt anywhere within it of the end): how
   // much of the path the walk left out (a corner cut, a loop or an
-  // out-and-back spike skipped, an unfinished end). The path is sampled every
-  // 5 cm (coarser beyond 2,000 samples) and the track is thinned to at most
-  // 20,000 segments on very long walks.
+  // out-and-back spike skipped, an unfinished end).
   double max_path_miss_m = 0;
   int transitions_used = 0;
   int transition_frames = 0;
@@ -188,6 +187,12 @@ SynthesisMetrics ComputeMetrics(const MotionGraph& graph,
                                 const std::vector<double>& deviations,
                                 const Path* path = nullptr,
                                 const SourceMotionStats* source = nullptr);
+
+// The largest distance from a point of `path` up to `end_m` before its end
+// to the root's track (the polyline through every frame's root of `motion`),
+// metres. The path is sampled every 5 cm (coarser beyond 2,000 samples: every
+// 10 cm on a 200 m path) and the track thinned to at most 20,000 segments.
+double MaxPathMissM(const Clip& motion, const Path& path, double end_m);
 
 // Distance from p to the nearest point of the path's polyline (metres).
 double DistanceToPath(const Path& path, glm::dvec2 p);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <limits>
 #include <vector>
 
 namespace motiongraph {
@@ -92,12 +93,15 @@ double DistanceToPolyline(const std::vector<glm::dvec2>& line, glm::dvec2 q) {
 }
 
 // Whether every point of `drawn` lies within `bound` of the polyline `p`.
-// Each point's search starts at the segment its share of the arc points to
-// and widens from there, so it is quick where the two still match.
+// Both run the same way, so the segment that covers a point is near the one
+// that covered the point before it: each search starts there and widens up
+// to kCoverWindow segments either way, and only past that scans the whole
+// polyline (a point left out ends the check at once). Linear in the points
+// where the two match.
 bool Covers(const std::vector<glm::dvec2>& p,
             const std::vector<glm::dvec2>& drawn, double bound) {
+  constexpr int kCoverWindow = 64;
   const double bound2 = bound * bound;
-  const int n = static_cast<int>(drawn.size());
   const int segments = static_cast<int>(p.size()) - 1;
   const auto near = [&](int j, glm::dvec2 q) {
     const glm::dvec2 a = p[j], ab = p[j + 1] - a;
@@ -107,17 +111,21 @@ bool Covers(const std::vector<glm::dvec2>& p,
     const glm::dvec2 d = q - (a + u * ab);
     return glm::dot(d, d) <= bound2;
   };
-  for (int i = 0; i < n; ++i) {
-    const int start =
-        n > 1 ? static_cast<int>(std::lround(static_cast<double>(i) *
-                                             (segments - 1) / (n - 1)))
-              : 0;
-    bool found = false;
-    for (int k = 0; !found && (start - k >= 0 || start + k < segments); ++k) {
-      found = (start + k < segments && near(start + k, drawn[i])) ||
-              (k > 0 && start - k >= 0 && near(start - k, drawn[i]));
+  int cursor = 0;
+  for (const glm::dvec2& q : drawn) {
+    int found = -1;
+    for (int k = 0; found < 0 && k <= kCoverWindow; ++k) {
+      if (cursor + k < segments && near(cursor + k, q)) {
+        found = cursor + k;
+      } else if (k > 0 && cursor - k >= 0 && near(cursor - k, q)) {
+        found = cursor - k;
+      }
     }
-    if (!found) return false;
+    for (int j = 0; found < 0 && j < segments; ++j) {
+      if (near(j, q)) found = j;
+    }
+    if (found < 0) return false;
+    cursor = found;
   }
   return true;
 }
@@ -164,7 +172,12 @@ Path WalkablePath(const Path& drawn, double min_radius_m,
       rep.max_shift_m =
           std::max(rep.max_shift_m, DistanceToPolyline(original, q));
   }
-  auto out = Path::FromPolyline(p, drawn.spacing_m());
+  // The smoothed path is no longer than the drawn one, which was accepted;
+  // its resampled points may be more than a drawn file's limit allows.
+  PathLimits limits;
+  limits.max_points = std::numeric_limits<int>::max();
+  limits.max_length_m = std::numeric_limits<double>::infinity();
+  auto out = Path::FromPolyline(p, drawn.spacing_m(), limits);
   return out.ok() ? *std::move(out) : drawn;
 }
 

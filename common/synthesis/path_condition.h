@@ -15,9 +15,13 @@
 // of 0.2 m, and those within one radius of them, take a Laplacian smoothing
 // step (the discrete curve-shortening flow: corners round off, small loops
 // shrink and vanish); the path is resampled at h after each step. The steps
-// stop when no point is too tight, or after 4 (radius / h)² steps, by which
+// stop when no point is too tight, after 4 (radius / h)² steps, by which
 // the smoothing has reached about one radius (a hairpin narrower than two
-// radii cannot be made walkable without moving it, and is left at that).
+// radii cannot be made walkable without moving it, and is left at that), or
+// before a step that would leave a drawn point more than 1.5 radii from the
+// path (a 150-degree corner rounded on the whole radius leaves its vertex
+// 2.86 radii away, and a spike drawn out and back would shrink from its tip
+// to nothing); what is left too tight then stays so (report.walkable false).
 // The end points never move.
 #ifndef MOTIONGRAPH_COMMON_SYNTHESIS_PATH_CONDITION_H_
 #define MOTIONGRAPH_COMMON_SYNTHESIS_PATH_CONDITION_H_

@@ -202,6 +202,8 @@ absl::StatusOr<SynthesisResult> SynthesizePath(
   result.metrics =
       ComputeMetrics(g.graph, g.contacts, result.walk, result.motion,
                      deviations, &path, &g.source_stats);
+  result.metrics.max_path_miss_m =
+      MaxPathMissM(result.motion, path, search.halt_radius_m);
   AddMotionNumbers(stream, mo, g.source_stats, result.metrics);
   AddSearchNumbers(result.search, std::max(0.0, first_chunk_wall_s),
                    result.metrics);

@@ -96,6 +96,7 @@ SuiteRow SweepRunner::RunSuitePath(const std::string& glob, bool mirror,
       WalkDeviations(e.graph, e.tracks, result->followed_path, result->walk);
   row.m = ComputeMetrics(e.graph, e.contacts, result->walk, motion, followed,
                          &*path);
+  row.m.max_path_miss_m = MaxPathMissM(motion, *path, search.halt_radius_m);
   double drawn = 0;
   const std::vector<double> d =
       WalkDeviations(e.graph, e.tracks, *path, result->walk);

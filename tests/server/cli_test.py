@@ -114,19 +114,22 @@ class CliTest(unittest.TestCase):
         # horizon: on these six walks, which turn poorly, the default 2.5 s
         # strays 1.8 m off this zigzag (its walk is about 1 m off either way;
         # on the real graphs both reach the end).
-        # It reaches the end; whether it followed is the outcome's rule: on
-        # these walks it cuts a corner by about 1.1 m, more than the follow
-        # tolerance, so it says it did not (it said "reached_end" before the
-        # path's points were checked against the walk).
-        tol = 1.0
-        followed = lambda m: (m["max_cross_track_m"] <= tol and
-                              m["max_path_miss_m"] <= tol)
-        out, m = self.synth("--zigzag", "2,6,45", "--horizon", "2",
-                            code=None)
+        # It reaches the end, but on these walks it cuts a corner by about
+        # 1.1 m, more than the follow tolerance, so it says it did not follow
+        # (it said "reached_end" before the path's points were checked
+        # against the walk), though it stays within 1 m of the line.
+        out, m = self.synth("--zigzag", "2,6,45", "--horizon", "2", code=3)
         self.assertTrue(m["halted"])
-        self.assertEqual(m["outcome"],
-                         "reached_end" if followed(m) else "cannot_follow")
-        self.assertEqual(m["followed"], followed(m))
+        self.assertEqual(m["outcome"], "cannot_follow")
+        self.assertFalse(m["followed"])
+        self.assertLess(m["max_cross_track_m"], 1.0)
+        self.assertGreater(m["max_path_miss_m"], 1.0)
+        self.assertIn("a point of the path", out)
+        # A halt radius larger than the tolerance leaves the end to the
+        # halting rule: a walk that halts 2 m short of a line's end followed.
+        _, ln = self.synth("--line", "12", "--halt-radius", "2")
+        self.assertEqual(ln["outcome"], "reached_end")
+        self.assertLess(ln["max_path_miss_m"], 0.5)
         self.assertLess(m["duration_s"], 40)
         self.assertGreater(m["path_length_m"], m["followed_path_length_m"])
         self.assertGreater(len(m["followed_path_xz_m"]), 100)

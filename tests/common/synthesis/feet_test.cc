@@ -590,8 +590,9 @@ TEST(FootMetricsTest, SlideAndSkateRatioOfAKnownSlide) {
 
 TEST(PathMetricsTest, CrossTrackAndThePathLeftOutOfAKnownTrack) {
   // A root that walks 2 m along +x: against a 4 m line along x it never
-  // strays (cross-track 0) but leaves the line's last 2 m out; against an L
-  // (2 m along x, then 1 m along z) it leaves the L's end 1 m away.
+  // strays (cross-track 0) but leaves the line's last 2 m out (1.7 m of them
+  // beyond a 0.3 m halt radius); against an L (2 m along x, then 1 m along z)
+  // it leaves the L's end 1 m away (0.7 m short of the halt radius).
   const PreparedGraph& g = Walks();
   const SynthesisResult& r = Circle().raw;
   Clip m = r.motion;
@@ -602,16 +603,18 @@ TEST(PathMetricsTest, CrossTrackAndThePathLeftOutOfAKnownTrack) {
   ASSERT_OK_AND_ASSIGN(
       Path line,
       Path::FromPolyline(std::vector<glm::dvec2>{{0, 0}, {4, 0}}, 0.01));
-  SynthesisMetrics k =
+  const SynthesisMetrics k =
       ComputeMetrics(g.graph, g.contacts, r.walk, m, {}, &line);
   EXPECT_NEAR(k.max_cross_track_m, 0.0, 1e-6);
-  EXPECT_NEAR(k.max_path_miss_m, 2.0, 1e-6);
+  EXPECT_NEAR(MaxPathMissM(m, line, 0.0), 2.0, 1e-6);
+  EXPECT_NEAR(MaxPathMissM(m, line, 0.3), 1.7, 1e-6);
   ASSERT_OK_AND_ASSIGN(
       Path ell, Path::FromPolyline(
                     std::vector<glm::dvec2>{{0, 0}, {2, 0}, {2, 1}}, 0.01));
-  k = ComputeMetrics(g.graph, g.contacts, r.walk, m, {}, &ell);
-  EXPECT_NEAR(k.max_cross_track_m, 0.0, 1e-6);
-  EXPECT_NEAR(k.max_path_miss_m, 1.0, 1e-3);
+  EXPECT_NEAR(MaxPathMissM(m, ell, 0.0), 1.0, 1e-3);
+  EXPECT_NEAR(MaxPathMissM(m, ell, 0.3), 0.7, 1e-3);
+  // A walk that halted within the halt radius has left nothing out.
+  EXPECT_NEAR(MaxPathMissM(m, ell, 1.0), 0.0, 1e-3);
 }
 
 TEST(InertializedTransitionTest, PlaysTheSameWalkOnlyTransitionsDiffer) {

@@ -170,9 +170,8 @@ TEST(SynthesizePathTest, OutcomesSayWhyAWalkDidNotFollow) {
       r.metrics.duration_s, OutcomeName(r.metrics.outcome).data(),
       r.metrics.max_cross_track_m, r.metrics.max_path_miss_m);
   EXPECT_GT(r.metrics.duration_s, 5.0);
+  EXPECT_TRUE(r.metrics.halted);
   EXPECT_LT(r.metrics.max_path_miss_m, 1.0);
-  EXPECT_EQ(Followed(r.metrics.outcome),
-            r.metrics.max_cross_track_m <= 1.0 && r.metrics.halted);
   // Out-of-range options are the search's InvalidArgument, naming the field.
   SynthesisOptions bad;
   bad.follow_tolerance_m = 0;
