@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <span>
+#include <vector>
 
 #include "common/base/json.h"
 #include "common/graph/transition.h"
@@ -49,6 +52,93 @@ double DistanceToPath(const Path& path, glm::dvec2 p) {
 }
 
 namespace {
+
+// Distance from q to segment [a, b].
+double SegmentDistance(glm::dvec2 q, glm::dvec2 a, glm::dvec2 b) {
+  const glm::dvec2 ab = b - a;
+  const double len2 = glm::dot(ab, ab);
+  const double t =
+      len2 > 0 ? std::clamp(glm::dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
+  return glm::length(q - (a + t * ab));
+}
+
+// Exact nearest-point distances to a polyline for many queries: its segments
+// binned in a uniform grid (at most 512 cells a side) over their bounding
+// boxes; a query scans rings of cells around its own (or the nearest, from
+// outside: projecting onto the grid only brings points closer) until the
+// next ring cannot hold anything nearer. A 10 km path's cross-track over an
+// hour of motion took minutes segment by segment.
+class PolylineDistance {
+ public:
+  explicit PolylineDistance(std::span<const glm::dvec2> pts) : pts_(pts) {
+    lo_ = hi_ = pts[0];
+    for (const glm::dvec2& p : pts) {
+      lo_ = glm::min(lo_, p);
+      hi_ = glm::max(hi_, p);
+    }
+    const glm::dvec2 extent = hi_ - lo_;
+    const double side = std::max(extent.x, extent.y);
+    cell_ = std::max({side / 512, 1e-3,
+                      4 * std::sqrt(extent.x * extent.y + side * 1e-3) /
+                          std::sqrt(static_cast<double>(pts.size()))});
+    nx_ = std::max(1, static_cast<int>(std::ceil(extent.x / cell_)) + 1);
+    ny_ = std::max(1, static_cast<int>(std::ceil(extent.y / cell_)) + 1);
+    std::vector<std::vector<int>> cells(static_cast<std::size_t>(nx_) * ny_);
+    for (int i = 0; i + 1 < static_cast<int>(pts.size()); ++i) {
+      const glm::dvec2 a = glm::min(pts[i], pts[i + 1]);
+      const glm::dvec2 b = glm::max(pts[i], pts[i + 1]);
+      for (int y = CellY(a.y); y <= CellY(b.y); ++y)
+        for (int x = CellX(a.x); x <= CellX(b.x); ++x)
+          cells[static_cast<std::size_t>(y) * nx_ + x].push_back(i);
+    }
+    start_.reserve(cells.size() + 1);
+    for (const auto& c : cells) {
+      start_.push_back(static_cast<int>(items_.size()));
+      items_.insert(items_.end(), c.begin(), c.end());
+    }
+    start_.push_back(static_cast<int>(items_.size()));
+  }
+
+  double Distance(glm::dvec2 q) const {
+    if (pts_.size() == 1) return glm::length(q - pts_[0]);
+    const int cx = CellX(q.x), cy = CellY(q.y);
+    double best = std::numeric_limits<double>::infinity();
+    for (int r = 0; r <= std::max(nx_, ny_); ++r) {
+      // Everything in ring r is at least (r - 1) cells away.
+      if (best <= (r - 1) * cell_) break;
+      for (int y = cy - r; y <= cy + r; ++y) {
+        if (y < 0 || y >= ny_) continue;
+        const bool edge_row = y == cy - r || y == cy + r;
+        for (int x = cx - r; x <= cx + r; x += edge_row || r == 0 ? 1 : 2 * r) {
+          if (x < 0 || x >= nx_) continue;
+          const std::size_t c = static_cast<std::size_t>(y) * nx_ + x;
+          for (int k = start_[c]; k < start_[c + 1]; ++k) {
+            const int i = items_[k];
+            best = std::min(best, SegmentDistance(q, pts_[i], pts_[i + 1]));
+          }
+        }
+      }
+    }
+    return best;
+  }
+
+ private:
+  int CellX(double x) const {
+    return std::clamp(static_cast<int>(std::floor((x - lo_.x) / cell_)), 0,
+                      nx_ - 1);
+  }
+  int CellY(double y) const {
+    return std::clamp(static_cast<int>(std::floor((y - lo_.y) / cell_)), 0,
+                      ny_ - 1);
+  }
+
+  std::span<const glm::dvec2> pts_;
+  glm::dvec2 lo_{0.0}, hi_{0.0};
+  double cell_ = 1;
+  int nx_ = 1, ny_ = 1;
+  // Segments per cell, row-major (offsets into items_).
+  std::vector<int> start_, items_;
+};
 
 // Distance from q to the polyline through `track` (at least one point).
 double DistanceToTrack(const std::vector<glm::dvec2>& track, glm::dvec2 q) {
@@ -98,9 +188,10 @@ namespace {
 void AddPathNumbers(const Clip& motion, const std::vector<double>& dev,
                     const Path* path, SynthesisMetrics& m) {
   if (path != nullptr && motion.num_frames() > 0) {
+    const PolylineDistance to_path(path->points());
     double sum = 0;
     for (const glm::vec3& r : motion.root_positions) {
-      const double d = DistanceToPath(*path, glm::dvec2(r.x, r.z));
+      const double d = to_path.Distance(glm::dvec2(r.x, r.z));
       sum += d * d;
       m.max_cross_track_m = std::max(m.max_cross_track_m, d);
     }

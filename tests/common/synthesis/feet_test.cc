@@ -16,6 +16,7 @@
 #include "common/synthesis/footskate.h"
 #include "common/synthesis/joint_speeds.h"
 #include "common/synthesis/path_io.h"
+#include "common/synthesis/path_suite.h"
 #include "common/synthesis/synthesis.h"
 #include "tests/util/mocap_fixtures.h"
 #include "tests/util/synthesis_fixtures.h"
@@ -615,6 +616,31 @@ TEST(PathMetricsTest, CrossTrackAndThePathLeftOutOfAKnownTrack) {
   EXPECT_NEAR(MaxPathMissM(m, ell, 0.3), 0.7, 1e-3);
   // A walk that halted within the halt radius has left nothing out.
   EXPECT_NEAR(MaxPathMissM(m, ell, 1.0), 0.0, 1e-3);
+}
+
+TEST(PathMetricsTest, CrossTrackIsExactAgainstEverySegment) {
+  // The cross-track numbers come from a grid over the path's segments:
+  // against a brute-force scan of every segment, on the circle walk and on
+  // the same walk against a random smooth curve it strays far from.
+  const PreparedGraph& g = Walks();
+  const SynthesisResult& r = Circle().raw;
+  ASSERT_OK_AND_ASSIGN(Path circle, Path::FromPolyline(CirclePath(1.41), 0.01));
+  ASSERT_OK_AND_ASSIGN(
+      Path wiggle,
+      Path::FromPolyline(RandomSmoothSuitePath(2, 0.6).points, 0.01));
+  for (const Path* p : {&circle, &wiggle}) {
+    const SynthesisMetrics k =
+        ComputeMetrics(g.graph, g.contacts, r.walk, r.motion, {}, p);
+    double worst = 0, sum = 0;
+    for (const glm::vec3& root : r.motion.root_positions) {
+      const double d = DistanceToPath(*p, glm::dvec2(root.x, root.z));
+      worst = std::max(worst, d);
+      sum += d * d;
+    }
+    EXPECT_DOUBLE_EQ(k.max_cross_track_m, worst);
+    EXPECT_NEAR(k.rms_cross_track_m, std::sqrt(sum / r.motion.num_frames()),
+                1e-12);
+  }
 }
 
 TEST(InertializedTransitionTest, PlaysTheSameWalkOnlyTransitionsDiffer) {
