@@ -40,6 +40,7 @@ GraphCheckRow Follow(const PreparedGraph& g, const SearchOptions& search,
   row.outcome = r->metrics.outcome;
   row.rms_m = r->metrics.rms_deviation_m;
   row.max_cross_track_m = r->metrics.max_cross_track_m;
+  row.end_distance_m = r->metrics.end_distance_m;
   row.cpu_s = r->metrics.cpu_s;
   row.ok = Followed(row.outcome) && row.rms_m <= kGraphCheckRmsM;
   return row;
@@ -57,7 +58,8 @@ bool HasMirroredClips(const MotionGraph& g) {
 std::string Result(const GraphCheckRow& r) {
   if (!r.error.empty()) return absl::StrCat("failed (", r.error, ")");
   if (!Followed(r.outcome)) {
-    return absl::StrFormat("%s, %.2f m RMS", OutcomeName(r.outcome), r.rms_m);
+    return absl::StrFormat("%s, %.2f m RMS, ended %.2f m from the end",
+                           OutcomeName(r.outcome), r.rms_m, r.end_distance_m);
   }
   return absl::StrFormat("%.1f cm", 100 * r.rms_m);
 }

@@ -23,6 +23,9 @@ struct GraphCheckRow {
   // Against the path as drawn, metres.
   double rms_m = 0;
   double max_cross_track_m = 0;
+  // Where the walk ended from the path's end, metres (a walk that never
+  // moves has an RMS of 0 over the frames it made, and ends a path away).
+  double end_distance_m = 0;
   double cpu_s = 0;
   // Followed (outcome) and within kGraphCheckRmsM.
   bool ok = false;
