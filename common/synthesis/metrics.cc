@@ -38,19 +38,6 @@ FootContacts FootContacts::FromGraph(const MotionGraph& g) {
   return fc;
 }
 
-double DistanceToPath(const Path& path, glm::dvec2 p) {
-  const auto pts = path.points();
-  double best = glm::length(p - pts[0]);
-  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
-    const glm::dvec2 a = pts[i], ab = pts[i + 1] - pts[i];
-    const double len2 = glm::dot(ab, ab);
-    const double t =
-        len2 > 0 ? std::clamp(glm::dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
-    best = std::min(best, glm::length(p - (a + t * ab)));
-  }
-  return best;
-}
-
 namespace {
 
 // Distance from q to segment [a, b].
@@ -61,6 +48,18 @@ double SegmentDistance(glm::dvec2 q, glm::dvec2 a, glm::dvec2 b) {
       len2 > 0 ? std::clamp(glm::dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
   return glm::length(q - (a + t * ab));
 }
+
+}  // namespace
+
+double DistanceToPath(const Path& path, glm::dvec2 p) {
+  const auto pts = path.points();
+  double best = glm::length(p - pts[0]);
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i)
+    best = std::min(best, SegmentDistance(p, pts[i], pts[i + 1]));
+  return best;
+}
+
+namespace {
 
 // Exact nearest-point distances to a polyline for many queries: its segments
 // binned in a uniform grid (at most 512 cells a side) over their bounding
@@ -140,43 +139,22 @@ class PolylineDistance {
   std::vector<int> start_, items_;
 };
 
-// Distance from q to the polyline through `track` (at least one point).
-double DistanceToTrack(const std::vector<glm::dvec2>& track, glm::dvec2 q) {
-  double best2 = glm::dot(q - track[0], q - track[0]);
-  for (std::size_t i = 0; i + 1 < track.size(); ++i) {
-    const glm::dvec2 a = track[i], ab = track[i + 1] - a;
-    const double len2 = glm::dot(ab, ab);
-    const double t =
-        len2 > 0 ? std::clamp(glm::dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
-    const glm::dvec2 d = q - (a + t * ab);
-    best2 = std::min(best2, glm::dot(d, d));
-  }
-  return std::sqrt(best2);
-}
-
 }  // namespace
 
 double MaxPathMissM(const Clip& motion, const Path& path, double end_m) {
   if (motion.num_frames() == 0) return 0;
-  constexpr std::size_t kMaxTrack = 20000, kMaxSamples = 2000;
-  const int n = motion.num_frames();
-  const int stride = static_cast<int>((n + kMaxTrack - 1) / kMaxTrack);
+  constexpr double kMaxSamples = 2000;
   std::vector<glm::dvec2> track;
-  track.reserve(n / std::max(1, stride) + 2);
-  for (int f = 0; f < n; f += std::max(1, stride)) {
-    const glm::vec3& r = motion.root_positions[f];
-    track.emplace_back(r.x, r.z);
-  }
-  const glm::vec3& final_root = motion.root_positions[n - 1];
-  track.emplace_back(final_root.x, final_root.z);
+  track.reserve(motion.num_frames());
+  for (const glm::vec3& r : motion.root_positions) track.emplace_back(r.x, r.z);
+  const PolylineDistance to_track(track);
   // The last end_m of the path is left to the halting rule.
   const double last = std::max(0.0, path.length_m() - std::max(0.0, end_m));
-  const double spacing =
-      std::max(0.05, last / static_cast<double>(kMaxSamples));
+  const double spacing = std::max(0.05, last / kMaxSamples);
   double worst = 0;
   for (double arc = 0;; arc += spacing) {
     const bool end = arc >= last;
-    worst = std::max(worst, DistanceToTrack(track, path.At(end ? last : arc)));
+    worst = std::max(worst, to_track.Distance(path.At(end ? last : arc)));
     if (end) break;
   }
   return worst;

@@ -191,7 +191,7 @@ SynthesisMetrics ComputeMetrics(const MotionGraph& graph,
 // The largest distance from a point of `path` up to `end_m` before its end
 // to the root's track (the polyline through every frame's root of `motion`),
 // metres. The path is sampled every 5 cm (coarser beyond 2,000 samples: every
-// 10 cm on a 200 m path) and the track thinned to at most 20,000 segments.
+// 10 cm on a 200 m path).
 double MaxPathMissM(const Clip& motion, const Path& path, double end_m);
 
 // Distance from p to the nearest point of the path's polyline (metres).

@@ -99,6 +99,17 @@ void AppendLegFrame(Clip& clip, const glm::vec3& root, float knee_rad,
   clip.local_rotations.push_back(glm::quat(1, 0, 0, 0));
 }
 
+// How far `joint` of `clip` moves from its frame-0 position over frames
+// [1, end) at most (metres): a planted point's drift off its lock.
+float Drift(const Skeleton& s, const Clip& clip, int joint, int end) {
+  const auto pos = Positions(s, clip);
+  const int nj = s.num_joints();
+  float worst = 0;
+  for (int f = 1; f < end; ++f)
+    worst = std::max(worst, glm::length(pos[f * nj + joint] - pos[joint]));
+  return worst;
+}
+
 TEST(FootskateCleanerTest, PulledAwayPlantedFootIsPutBack) {
   // One leg, the knee bent; the shin swings ±0.15 rad while the ankle is
   // said to be planted.
@@ -243,13 +254,7 @@ TEST(FootskateCleanerTest, AHeelLettingGoUnderAHeldToeTurnsTheFootNoFaster) {
     }
     return fastest;
   };
-  auto toe_drift = [&](const Clip& out) {
-    const auto pos = Positions(s, out);
-    float worst = 0;
-    for (int f = 1; f < toe_end; ++f)
-      worst = std::max(worst, glm::length(pos[f * 5 + toe] - pos[toe]));
-    return worst;
-  };
+  auto toe_drift = [&](const Clip& out) { return Drift(s, out, toe, toe_end); };
   FootskateCleaner free_cleaner(s, points, legs, raw.frame_rate_hz);
   const Clip unlimited = CleanInChunks(free_cleaner, raw, masks, 7);
   FootskateCleaner limited_cleaner(s, points, legs, raw.frame_rate_hz, {},
@@ -302,13 +307,7 @@ TEST(FootskateCleanerTest, AToeHeldWhileItsFootPitchesBendsTheKneeNoFaster) {
                                                out.rotations(f)[knee], 30.0)));
     return fastest;
   };
-  auto toe_drift = [&](const Clip& out) {
-    const auto pos = Positions(s, out);
-    float worst = 0;
-    for (int f = 1; f < toe_end; ++f)
-      worst = std::max(worst, glm::length(pos[f * 5 + toe] - pos[toe]));
-    return worst;
-  };
+  auto toe_drift = [&](const Clip& out) { return Drift(s, out, toe, toe_end); };
   FootskateCleaner free_cleaner(s, points, legs, raw.frame_rate_hz);
   const Clip unlimited = CleanInChunks(free_cleaner, raw, masks, 7);
   FootskateCleaner limited_cleaner(s, points, legs, raw.frame_rate_hz, {},
