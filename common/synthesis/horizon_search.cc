@@ -183,8 +183,21 @@ double HorizonSearch::BestProgress(int frames, int node) const {
   return t_.max_progress(t, node) + (frames - t) * t_.max_step_m;
 }
 
-// The horizon objective of a complete walk of `error` ending with `last`.
-double HorizonSearch::Objective(double error, const Child& last) const {
+// The horizon objective of a complete walk of `frames` frames and `error`
+// ending with `last`. In the first horizon (it has roots: every clip may start
+// the walk) a walk that halts is charged its mean squared deviation over the
+// whole horizon, as if it held that mean for the frames it leaves unused.
+// Kovar's sum charges nothing for them, so among walks that finish a short
+// path the quickest costs least, and on the 58-clip default build a 2 m line
+// was sprinted in 0.5 s (4 m/s) by a running start that any clip may give.
+// Later horizons continue a committed gait and keep the plain sum: there the
+// mean measured no better and cost 8-30% more search CPU (see path_search.h).
+// The charge is never below the sum (frames <= run_n_), so every bound on
+// the sum still bounds it and the search stays exact.
+double HorizonSearch::Objective(double error, int frames,
+                                const Child& last) const {
+  if (last.halted && req_.roots != nullptr && frames > 0)
+    return error * run_n_ / frames;
   return error + last.to_go;
 }
 
@@ -380,7 +393,8 @@ void HorizonSearch::Prime(const State& start, const std::vector<int>& seed) {
     }
     walk.emplace_back(best.edge, best.frames);
     if (best.complete) {
-      const double objective = Objective(s.error + best.error, best);
+      const double objective =
+          Objective(s.error + best.error, s.frames + best.frames, best);
       const bool progressed =
           best.halted || best.last_arc - start.arc >= req_.required_progress_m;
       if (progressed && objective < best_objective_) {
@@ -455,7 +469,7 @@ bool HorizonSearch::Search() {
       // end).
       if (!c.halted && c.last_arc - start_arc < req_.required_progress_m)
         continue;
-      Offer(Objective(err, c), c.halted, c);
+      Offer(Objective(err, top.state.frames + c.frames, c), c.halted, c);
       continue;
     }
     if (++expansions_ % kCheckEvery == 0) {

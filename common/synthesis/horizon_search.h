@@ -5,11 +5,13 @@
 // minimises the horizon objective (see path_search.h): the squared deviations
 // of its frames and the cost of its frames of another kind than the path asks
 // for there (LabelCosts), plus, for a walk that fills the horizon without
-// halting, the terminal cost of its last frame. It is exact: a partial walk is
-// cut only when its error plus an admissible lower bound on what its frames
-// still to come must add reaches the best complete walk found; children are
-// explored in order of their mean error per frame. One instance serves every
-// horizon of a search: it owns the depth-first stack and the children buffer.
+// halting, the terminal cost of its last frame; in the first horizon a walk
+// that halts counts its mean per frame over the whole horizon. It is exact: a
+// partial walk is cut only when its error plus an admissible lower bound on
+// what its frames still to come must add reaches the best complete walk found;
+// children are explored in order of their mean error per frame. One instance
+// serves every horizon of a search: it owns the depth-first stack and the
+// children buffer.
 #ifndef MOTIONGRAPH_COMMON_SYNTHESIS_HORIZON_SEARCH_H_
 #define MOTIONGRAPH_COMMON_SYNTHESIS_HORIZON_SEARCH_H_
 
@@ -166,7 +168,7 @@ class HorizonSearch {
   double TerminalCost(double d2) const;
   // Stops early once the bound reaches `need` (what would cut the child).
   double LowerBoundToCome(const Child& c, const State& next, double need) const;
-  double Objective(double error, const Child& last) const;
+  double Objective(double error, int frames, const Child& last) const;
   double ErrorBound(const State& s) const;
   State Next(const State& s, const Child& c) const;
   void Expand(const State& s, const std::vector<int>* roots);

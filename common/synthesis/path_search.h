@@ -14,7 +14,14 @@
 // search then continues from where they end. With SearchOptions::cost_to_go_s
 // > 0 a complete walk that does not halt also counts its last frame's squared
 // deviation cost_to_go_s · fps times more, and the search is exact for that
-// objective.
+// objective. In the first horizon, where any clip may start the walk, a walk
+// that halts counts its mean error per frame times n instead of its sum, so a
+// path short enough to finish in one horizon is not sprinted because the
+// quickest finish sums the fewest frames (on the 58-clip default build a 2 m
+// line took 0.5 s at 4 m/s; now 1.6 s). Measured on every horizon, the mean
+// walked the suite the same within 0.3 cm but cost 8-30% more search CPU and
+// brought the guard to hairpin-1.5's last horizon, so later horizons, which
+// continue a committed gait, keep the sum.
 //
 // Walks that cannot make the minimum progress are infeasible and cut (exactness
 // holds over the feasible walks). Guards: a cap on expansions and on CPU time

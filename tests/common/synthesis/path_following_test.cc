@@ -222,5 +222,27 @@ TEST_F(DefaultBuildGraphTest, FollowsTheIssuePathsWithinTwoAndAHalfCm) {
   }
 }
 
+// A short path is walked, not sprinted. Kovar's error sums over frames, so
+// among walks that finish within the first horizon the quickest cost least:
+// this graph (any clip may start the walk) ran 2 m in 0.5 s (4 m/s) and 3 m
+// in 0.73 s. The first horizon charges a walk that halts its mean per frame;
+// these lines now take 1.6 and 2.7 s.
+TEST_F(DefaultBuildGraphTest, AShortLineIsWalkedNotSprinted) {
+  for (const double length_m : {2.0, 3.0}) {
+    SCOPED_TRACE(length_m);
+    SearchOptions o;
+    o.max_cpu_s_per_horizon = 1000;
+    SearchResult r;
+    const double rms = Rms(LinePath(length_m), o, &r);
+    const double seconds = r.num_frames / graph_->frame_rate_hz();
+    std::printf("[short line] %.1f m: %.2f s (%.2f m/s), RMS %.3f m\n",
+                length_m, seconds, length_m / seconds, rms);
+    EXPECT_TRUE(r.halted);
+    EXPECT_LT(rms, 0.025);
+    // Subject 16 walks at 1.0-1.6 m/s and runs at 3-4 m/s.
+    EXPECT_LT(length_m / seconds, 2.0);
+  }
+}
+
 }  // namespace
 }  // namespace motiongraph
