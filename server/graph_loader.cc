@@ -174,6 +174,7 @@ absl::StatusOr<MotionGraph> BuildOrLoadCached(const GraphLoadOptions& o,
   sources.fps = spec.fps;
   sources.bvh_metres_per_unit = o.bvh_metres_per_unit;
   sources.amc_frame_rate_hz = o.amc_frame_rate_hz;
+  sources.skip_unreadable = o.skip_unreadable;
   sources.mirror = o.mirror;
   sources.mirror_optional = true;
   if (o.labels_file == "none") sources.auto_labels = false;

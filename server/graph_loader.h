@@ -74,6 +74,9 @@ struct GraphLoadOptions {
   std::string threshold = "auto";
   double bvh_metres_per_unit = 0;
   double amc_frame_rate_hz = 120;
+  // Leave out mocap files that cannot be read, each logged as a warning
+  // (GraphSourceOptions::skip_unreadable), instead of failing the graph.
+  bool skip_unreadable = false;
   // Also build from every clip mirrored left-right when the skeleton's sides
   // pair up (a warning otherwise), as `motiongraph build` does by default.
   bool mirror = true;

@@ -62,6 +62,9 @@ int main(int argc, char** argv) {
                  "Frame rate of AMC files for --build graphs, Hz (AMC stores "
                  "none)")
       ->capture_default_str();
+  app.add_flag("--skip-unreadable", o.skip_unreadable,
+               "For --build graphs: leave out AMC/BVH files that cannot be "
+               "read, each logged as a warning, instead of failing the graph");
   app.add_flag_callback(
       "--no-mirror", [&o] { o.mirror = false; },
       "Build graphs from the clips as recorded only (default: also every "

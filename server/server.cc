@@ -260,6 +260,7 @@ absl::Status Server::Start(const Options& options) {
   load.threshold = options_.threshold;
   load.bvh_metres_per_unit = options_.bvh_metres_per_unit;
   load.amc_frame_rate_hz = options_.amc_frame_rate_hz;
+  load.skip_unreadable = options_.skip_unreadable;
   load.mirror = options_.mirror;
   load.log = [](const std::string& line) { LogLine(line); };
   load.stop = &stopping_;

@@ -57,7 +57,8 @@ class Server {
     std::string threshold = "auto";
     double bvh_metres_per_unit = 0;
     double amc_frame_rate_hz = 120;
-    bool mirror = true;  // GraphLoadOptions::mirror
+    bool skip_unreadable = false;  // GraphLoadOptions::skip_unreadable
+    bool mirror = true;            // GraphLoadOptions::mirror
     // Exit when any graph fails to load, instead of serving the others.
     bool require_all_graphs = false;
     std::string cache_dir;    // "" = DefaultCacheDirectory().

@@ -98,6 +98,10 @@ void ReportGroup(const MocapCollection& m, int g, GraphSources& out) {
                       first.units, group.stature_m, group.floor_m));
   for (const std::string& n : group.notes) out.report.push_back(n);
   for (const std::string& w : group.warnings) out.warnings.push_back(w);
+  // Which skeleton a file that could not be read belongs to is unknown: every
+  // graph from this data names it.
+  for (const std::string& s : m.skipped)
+    out.warnings.push_back(absl::StrCat("skipped, cannot be read: ", s));
   for (int other = 0; other < static_cast<int>(m.groups.size()); ++other) {
     if (other != g && !m.groups[other].clips.empty()) {
       out.warnings.push_back(absl::StrCat("skeleton ", GroupSummary(m, other),
@@ -149,6 +153,7 @@ MocapLoadOptions MocapOptionsFor(const GraphSourceOptions& o) {
   lo.bvh_metres_per_unit = o.bvh_metres_per_unit;
   lo.up_axis = o.up_axis;
   lo.split_at_jumps = o.split_at_jumps;
+  lo.skip_unreadable = o.skip_unreadable;
   return lo;
 }
 

@@ -36,6 +36,9 @@ struct GraphSourceOptions {
   UpAxis up_axis = UpAxis::kY;
   // Split clips at teleports and joint flips (clip_jumps.h).
   bool split_at_jumps = true;
+  // Leave out motion files that cannot be read, with a warning each
+  // (MocapLoadOptions::skip_unreadable), instead of failing.
+  bool skip_unreadable = false;
   // The skeleton group to use when the data holds several (a name from
   // MocapCollection::groups, e.g. "16"); empty: the data must hold one.
   std::string skeleton;

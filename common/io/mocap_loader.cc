@@ -8,6 +8,7 @@
 #include <map>
 #include <system_error>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
@@ -220,6 +221,21 @@ class Loader {
   MocapCollection out_;
 };
 
+// `status` of reading `path`, naming the file by that path: the readers name
+// it by its base name ("16_16.amc:7807: ..."), which leaves a user with a
+// folder of folders guessing which 16_16.amc.
+absl::Status NamedByPath(const absl::Status& status, const std::string& path) {
+  const std::string base = BaseName(path);
+  std::string message(status.message());
+  if (base != path && absl::StartsWith(message, base) &&
+      message.size() > base.size() && message[base.size()] == ':') {
+    message.replace(0, base.size(), path);
+  } else if (!absl::StrContains(message, path)) {
+    message = absl::StrCat(path, ": ", message);
+  }
+  return absl::Status(status.code(), message);
+}
+
 std::string NoClipsMessage(std::span<const std::string> paths,
                            const std::string& glob,
                            const std::vector<std::string>& names) {
@@ -344,9 +360,27 @@ absl::StatusOr<MocapCollection> LoadMocap(std::span<const std::string> paths,
         !(literal ? Stem(f) == options.clip_glob
                   : GlobMatch(options.clip_glob, Stem(f))))
       continue;
-    MG_RETURN_IF_ERROR(ext == ".amc" ? loader.LoadAmc(f) : loader.LoadBvh(f));
+    const absl::Status read =
+        ext == ".amc" ? loader.LoadAmc(f) : loader.LoadBvh(f);
+    if (read.ok()) continue;
+    const absl::Status named = NamedByPath(read, f);
+    if (!options.skip_unreadable) {
+      return absl::Status(
+          named.code(),
+          absl::StrCat(named.message(),
+                       " (--skip-unreadable reads the other files without "
+                       "the ones that cannot be read)"));
+    }
+    loader.out().skipped.push_back(std::string(named.message()));
+    loader.out().warnings.push_back(
+        absl::StrCat("skipped, cannot be read: ", named.message()));
   }
   MocapCollection& out = loader.out();
+  if (out.clips.empty() && !out.skipped.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "none of the ", out.skipped.size(),
+        " motion files could be read; the first: ", out.skipped[0]));
+  }
   if (!options.clip_glob.empty() && out.clips.empty()) {
     return absl::NotFoundError(
         NoClipsMessage(paths, options.clip_glob, motion_names));

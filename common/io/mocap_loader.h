@@ -48,6 +48,11 @@ struct MocapLoadOptions {
   // whole and only warns.
   bool split_at_jumps = true;
   JumpCheckOptions jumps;
+  // A motion file (AMC or BVH) that cannot be read — truncated, malformed,
+  // without a skeleton — is left out with a warning naming it and why
+  // (MocapCollection::skipped), instead of failing the whole load. At least
+  // one motion file must still be read.
+  bool skip_unreadable = false;
 };
 
 struct LoadedSkeleton {
@@ -97,6 +102,9 @@ struct MocapCollection {
   std::vector<std::string> warnings;
   // Changes made to the input: clip splits, dropped pieces.
   std::vector<std::string> notes;
+  // With MocapLoadOptions::skip_unreadable: the motion files left out, as
+  // "<path>: <why>" (each also a warning).
+  std::vector<std::string> skipped;
 
   // The skeleton every clip of group g is read with.
   std::shared_ptr<const Skeleton> group_skeleton(int g) const {
@@ -105,11 +113,12 @@ struct MocapCollection {
 };
 
 // Reads every path (files, or directories searched recursively in sorted
-// order). Errors from any file are returned as they are (they name the file and
-// line); NotFound if a path does not exist, an AMC has no skeleton, or no clip
-// matches a non-empty clip_glob (the message lists the clips there);
-// InvalidArgument if nothing readable was found or several named ASF files fit
-// one AMC.
+// order). Errors from any file name it by the path it was found at (a folder
+// given, the folder and the file) and the line, and end with how to build
+// without it (unless MocapLoadOptions::skip_unreadable leaves it out); NotFound
+// if a path does not exist, an AMC has no skeleton, or no clip matches a
+// non-empty clip_glob (the message lists the clips there); InvalidArgument if
+// nothing readable was found or several named ASF files fit one AMC.
 absl::StatusOr<MocapCollection> LoadMocap(std::span<const std::string> paths,
                                           const MocapLoadOptions& options = {});
 

@@ -335,6 +335,10 @@ void AddBuildInputOptions(CLI::App* cmd, BuildInputArgs& a) {
   cmd->add_option("--up-axis", a.up_axis,
                   "Up axis of the files: y or z (Z-up is turned Y-up)")
       ->capture_default_str();
+  cmd->add_flag("--skip-unreadable", a.sources.skip_unreadable,
+                "Leave out AMC/BVH files that cannot be read (truncated, "
+                "malformed, no skeleton), each named in a warning, instead of "
+                "failing");
   cmd->add_option("--skeleton", a.sources.skeleton,
                   "With several skeletons in --data: build from this one "
                   "(names as `motiongraph import` lists them)");

@@ -55,6 +55,7 @@ std::string ReadingFlags(const ImportArgs& a) {
   if (s.amc_frame_rate_hz != defaults.amc_frame_rate_hz)
     absl::StrAppendFormat(&out, " --amc-fps %.6g", s.amc_frame_rate_hz);
   if (a.up_axis != "y") absl::StrAppend(&out, " --up-axis ", a.up_axis);
+  if (s.skip_unreadable) absl::StrAppend(&out, " --skip-unreadable");
   return out;
 }
 
@@ -313,6 +314,9 @@ void RegisterImport(CLI::App& app, Runner& run) {
       ->capture_default_str();
   cmd->add_option("--up-axis", a->up_axis, "Up axis of the files: y or z")
       ->capture_default_str();
+  cmd->add_flag("--skip-unreadable", a->sources.skip_unreadable,
+                "Leave out AMC/BVH files that cannot be read, each named in "
+                "a warning, instead of failing");
   cmd->add_option("--estimate-fps", a->estimate_fps,
                   "Rate of the quick build that estimates the kept share")
       ->capture_default_str();

@@ -20,6 +20,7 @@ struct InspectArgs {
   double bvh_scale = 0;
   std::string up_axis = "y";
   std::string clips;
+  bool skip_unreadable = false;
   bool json = false;
 };
 
@@ -43,6 +44,7 @@ int RunInspect(const InspectArgs& args) {
   options.amc_frame_rate_hz = args.amc_fps;
   options.bvh_metres_per_unit = args.bvh_scale;
   options.clip_glob = args.clips;
+  options.skip_unreadable = args.skip_unreadable;
   if (!ParseUpAxis(args.up_axis, &options.up_axis)) {
     std::fprintf(stderr, "motiongraph inspect: --up-axis must be y or z\n");
     return 2;
@@ -180,6 +182,9 @@ void RegisterInspect(CLI::App& app, Runner& run) {
       ->capture_default_str();
   cmd->add_option("--clips", args->clips,
                   "Only clips matching this glob, e.g. '16_1*,16_2?'");
+  cmd->add_flag("--skip-unreadable", args->skip_unreadable,
+                "Leave out AMC/BVH files that cannot be read, each named in "
+                "a warning, instead of failing");
   cmd->add_flag("--json", args->json, "Machine-readable output");
   cmd->callback([args, &run] { run = [args] { return RunInspect(*args); }; });
 }

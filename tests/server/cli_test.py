@@ -10,6 +10,7 @@ circle-radius table of `sweep`, checking exit codes, metrics and messages.
 import csv
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -236,6 +237,37 @@ class CliTest(unittest.TestCase):
             else:
                 # The flag reached the build: its figure is 0.5 m per unit.
                 self.assertIn("0.5 m per unit (--bvh-scale)", r.stdout)
+
+    def test_a_truncated_take_is_named_or_left_out_on_request(self):
+        # A folder of takes, one cut off mid-frame: the build names it by its
+        # path and line and says how to build from the rest; with the flag it
+        # builds from the rest and names what it left out.
+        data = os.path.join(WORK, "truncated", "session")
+        shutil.rmtree(os.path.dirname(data), ignore_errors=True)
+        os.makedirs(data)
+        for name in ("16.asf", "16_11.amc", "16_12.amc"):
+            shutil.copy(os.path.join(DATA, "16", name), data)
+        with open(os.path.join(DATA, "16", "16_13.amc")) as f:
+            text = f.read()
+        with open(os.path.join(data, "16_13.amc"), "w") as f:
+            f.write(text[:text.index("upperback", len(text) // 2) + 14])
+        out = os.path.join(WORK, "cli-truncated.mgraph")
+        data_dir = os.path.dirname(data)
+        r = run("build", "--data", data_dir, "--quiet", "--out", out)
+        self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+        self.assertRegex(r.stderr, re.escape(os.path.join(data, "16_13.amc")) +
+                         r":\d+: bone 'upperback' expects 3 values")
+        self.assertIn("--skip-unreadable", r.stderr)
+        self.assertFalse(os.path.exists(out))
+        r = run("build", "--data", data_dir, "--skip-unreadable", "--quiet",
+                "--out", out)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertIn("warning: skipped, cannot be read: " +
+                      os.path.join(data, "16_13.amc"), r.stdout)
+        self.assertIn("clips 4, ", r.stdout)  # two takes, mirrored
+        r = run("import", data_dir, "--skip-unreadable")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("--skip-unreadable --out", r.stdout)
 
     def test_sweep_writes_the_circle_radius_table(self):
         out_dir = os.path.join(WORK, "sweep")

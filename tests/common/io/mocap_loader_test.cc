@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "absl/strings/match.h"
 #include "common/base/file_io.h"
 #include "tests/util/test_util.h"
 
@@ -129,6 +130,44 @@ TEST(MocapLoaderTest, ClearErrors) {
   std::vector<std::string> readme{testing::DataPath("README.md")};
   EXPECT_STATUS(LoadMocap(readme), absl::StatusCode::kInvalidArgument,
                 "unknown mocap file type");
+}
+
+// One truncated take in a folder: the error names it by its path in the
+// folder and its line, and says how to read the rest; --skip-unreadable reads
+// the rest and names the file it left out.
+TEST(MocapLoaderTest, AnUnreadableTakeIsNamedByPathOrLeftOutOnRequest) {
+  const std::string dir = testing::MakeTempDir("truncated");
+  std::filesystem::create_directories(dir + "/session");
+  std::filesystem::copy_file(testing::DataPath("16/16.asf"),
+                             dir + "/session/16.asf");
+  std::filesystem::copy_file(testing::DataPath("16/16_35.amc"),
+                             dir + "/session/16_35.amc");
+  ASSERT_OK_AND_ASSIGN(std::string text,
+                       ReadFile(testing::DataPath("16/16_36.amc")));
+  // Cut inside a frame's line: the last bone has too few values.
+  const std::size_t cut = text.find("upperback", text.size() / 2) + 14;
+  std::ofstream(dir + "/session/16_36.amc") << text.substr(0, cut);
+  std::vector<std::string> paths{dir};
+  EXPECT_STATUS(LoadMocap(paths), absl::StatusCode::kInvalidArgument,
+                dir + "/session/16_36.amc:");
+  EXPECT_STATUS(LoadMocap(paths), absl::StatusCode::kInvalidArgument,
+                "--skip-unreadable");
+  MocapLoadOptions o;
+  o.skip_unreadable = true;
+  ASSERT_OK_AND_ASSIGN(MocapCollection m, LoadMocap(paths, o));
+  ASSERT_EQ(m.clips.size(), 1u);
+  EXPECT_EQ(m.clips[0].clip.name, "16_35");
+  ASSERT_EQ(m.skipped.size(), 1u);
+  EXPECT_THAT(m.skipped[0], ::testing::StartsWith(dir + "/session/16_36.amc:"));
+  bool warned = false;
+  for (const std::string& w : m.warnings)
+    warned |= absl::StrContains(w, "16_36.amc") &&
+              absl::StrContains(w, "cannot be read");
+  EXPECT_TRUE(warned);
+  // Nothing readable is still an error, naming the first file's problem.
+  std::filesystem::remove(dir + "/session/16_35.amc");
+  EXPECT_STATUS(LoadMocap(paths, o), absl::StatusCode::kInvalidArgument,
+                "none of the 1 motion files could be read");
 }
 
 TEST(FileIoTest, DirectoryMissingAndUnreadable) {
