@@ -516,9 +516,18 @@ def load_timeline(path):
                                % (path, i, key, value, "" if low is None else " >= %g" % low))
         return v
     inputs = []
+    keys = ("t", "velocity", "heading_deg", "speed", "stop", "facing_deg", "label")
     for i, item in enumerate(doc.get("inputs", [])):
         if not isinstance(item, dict):
             raise InvalidInput("%s: inputs[%d]: expected an object, got %r" % (path, i, item))
+        unknown = sorted(set(item) - set(keys))
+        if unknown:
+            # A misspelt "speed" would walk at the default speed unnoticed.
+            raise InvalidInput('%s: inputs[%d]: unknown key "%s", expected one of %s'
+                               % (path, i, unknown[0], ", ".join(keys)))
+        if "stop" in item and not isinstance(item["stop"], bool):
+            raise InvalidInput("%s: inputs[%d].stop %r: expected true or false"
+                               % (path, i, item["stop"]))
         if "t" not in item:
             raise InvalidInput("%s: inputs[%d] has no \"t\"" % (path, i))
         if not isinstance(item.get("label", ""), str):
@@ -552,6 +561,10 @@ def load_timeline(path):
     if not (isinstance(duration_s, (int, float)) and not isinstance(duration_s, bool)
             and math.isfinite(duration_s) and duration_s > 0):
         raise InvalidInput("%s: duration_s %r: expected seconds > 0" % (path, duration_s))
+    if inputs and inputs[-1][0] > duration_s:
+        late = [t for t, _ in inputs if t > duration_s]
+        raise InvalidInput("%s: %d input(s) after duration_s %g s (the first at t = %g s): "
+                           "they would never be sent" % (path, len(late), duration_s, late[0]))
     return doc, inputs, float(duration_s)
 
 
@@ -673,19 +686,48 @@ def cmd_steer(args, stub):
     first_frame, summary_seen, finished = (threading.Event(), threading.Event(),
                                            threading.Event())
     clock = {}
+    # The server ends a session it hears nothing from for --steer-idle-timeout-s
+    # (30 s by default) and takes at most 60 messages per second: between
+    # inputs the newest is sent again every KEEPALIVE_S (a repeat is no change
+    # to the server), and inputs closer than MIN_GAP_S are merged into the
+    # newest of them.
+    KEEPALIVE_S, MIN_GAP_S = 1.0, 0.02
 
     def requests():
         yield pb.SteerRequest(start=start)
         while not first_frame.wait(0.1):
             if finished.is_set():
                 return
-        for t, inp in inputs_to_send:
-            delay = clock["t0"] + t - time.monotonic()
-            if delay > 0 and finished.wait(delay):
+        newest = start.input if start.HasField("input") else pb.SteerInput()
+        sent = [time.monotonic()]
+
+        def wait_until(t):
+            """Yields keep-alive repeats until motion time t; True if the call ended."""
+            while True:
+                now = time.monotonic()
+                due = clock["t0"] + t
+                if now >= due:
+                    return False
+                if finished.wait(min(due - now, sent[0] + KEEPALIVE_S - now)):
+                    return True
+                if time.monotonic() >= sent[0] + KEEPALIVE_S:
+                    sent[0] = time.monotonic()
+                    yield pb.SteerRequest(input=newest)
+
+        i = 0
+        while i < len(inputs_to_send):
+            t = max(inputs_to_send[i][0], sent[0] + MIN_GAP_S - clock["t0"])
+            if (yield from wait_until(t)):
                 return
-            yield pb.SteerRequest(input=inp)
-        delay = clock["t0"] + duration_s - time.monotonic()
-        if delay > 0 and finished.wait(delay):
+            # The newest input due by now; those before it are merged away.
+            elapsed = time.monotonic() - clock["t0"]
+            while i + 1 < len(inputs_to_send) and inputs_to_send[i + 1][0] <= elapsed:
+                i += 1
+            newest = inputs_to_send[i][1]
+            sent[0] = time.monotonic()
+            yield pb.SteerRequest(input=newest)
+            i += 1
+        if (yield from wait_until(duration_s)):
             return
         yield pb.SteerRequest(end=pb.SteerEnd())
         # Close our side once the summary is in, as the protocol asks.
@@ -747,8 +789,10 @@ def cmd_steer(args, stub):
               if e.get("speed_90pct_s") is not None and e.get("reached_requested")]
     missed = [e for e in responses if "reached_requested" in e and not e["reached_requested"]]
     st = summary.steer
-    print("%s: %d frames (%.1f s at %.0f Hz), %d inputs, planner %s, ended: %s"
-          % (header.graph, len(frames), len(frames) / fps, fps, st.inputs, st.planner,
+    print("%s: %d frames (%.1f s at %.0f Hz), %d inputs (%d sent with keep-alive repeats), planner %s, "
+          "ended: %s"
+          % (header.graph, len(frames), len(frames) / fps, fps, len(inputs), st.inputs,
+             st.planner,
              pb.SteerSummary.EndReason.Name(st.end_reason)[len("END_REASON_"):].lower()))
     print("  turn 10 deg: %d of %d direction changes, p50 %s s, p95 %s s (motion time)"
           % (len(turns), sum(1 for e in responses if "turn_10deg_s" in e),
@@ -774,6 +818,14 @@ def cmd_steer(args, stub):
                        "speed_90pct_p95_s": _percentile(speeds, 95),
                        "inputs": responses}, f, indent=1)
     save(args, header, frames, summary)
+    if st.end_reason != pb.SteerSummary.END_REASON_CLIENT:
+        # The server ended the session before the timeline did: the motion is
+        # shorter than asked (a session limit, like synth's motion cap, is 4).
+        print("motiongraph_client: the session ended before the timeline's %.1f s: %s "
+              "after %.1f s of motion"
+              % (duration_s, pb.SteerSummary.EndReason.Name(st.end_reason)[len("END_REASON_"):]
+                 .lower(), len(frames) / fps), file=sys.stderr)
+        return 4 if st.end_reason == pb.SteerSummary.END_REASON_SESSION_LIMIT else 1
     return 0
 
 
@@ -864,7 +916,11 @@ def main():
     p.add_argument("timeline", help='timeline.json: {"duration_s": S, "options": {...}, '
                    '"inputs": [{"t": s, "heading_deg": d, "speed": m/s} | {"t": s, '
                    '"velocity": [x, z]} | {"t": s, "stop": true}, ...]}, optional '
-                   '"facing_deg" and "label" per input, "graph" (README "Steering")')
+                   '"facing_deg" and "label" per input, "graph" (README "Drive mode and the Steer '
+                   'API"). Exit code: 0 the whole timeline was played, 4 the server\'s '
+                   'session limit ended it first, 1 the server ended it otherwise '
+                   '(draining) or another error, 2 invalid input, 6 past --timeout '
+                   '(on top of the timeline\'s duration)')
     p.add_argument("--graph", default="", help=graph_help + "; overrides the timeline's")
     p.add_argument("--out", default="", help="OUT.bvh or OUT.json")
     p.add_argument("--report", default="", help="write the response times as JSON here")

@@ -37,10 +37,12 @@ CommandResult RunCommand(const std::string& command) {
 class ScriptedClientTest : public ServerTest {
  protected:
   // The out-of-the-box graph, cached beside the test graph.
-  void StartDefaultServer() {
-    auto s =
-        ServerProcess::Start({"--data", DataDir(), "--cache-dir",
-                              std::string(MG_TEST_BUILD_DIR) + "/graph-cache"});
+  void StartDefaultServer(const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> flags = {
+        "--data", DataDir(), "--cache-dir",
+        std::string(MG_TEST_BUILD_DIR) + "/graph-cache"};
+    flags.insert(flags.end(), extra.begin(), extra.end());
+    auto s = ServerProcess::Start(flags);
     ASSERT_TRUE(s.ok()) << s.status();
     server_ = *std::move(s);
     channel_ = MakeChannel(server_->address());
@@ -148,17 +150,58 @@ TEST_F(ScriptedClientTest, PythonClientFollowsAPathFileOfYourOwn) {
                                 "{\"inputs\": [{\"t\": 0, \"heading_deg\": "
                                 "0, \"speed\": -2}]}"));
   ASSERT_OK(WriteFileAtomically(dir.File("empty.json"), ""));
+  ASSERT_OK(WriteFileAtomically(
+      dir.File("sped.json"),
+      "{\"inputs\": [{\"t\": 0, \"heading_deg\": 0, \"sped\": 3.5}]}"));
+  ASSERT_OK(WriteFileAtomically(
+      dir.File("stop.json"), "{\"inputs\": [{\"t\": 0, \"stop\": \"no\"}]}"));
+  ASSERT_OK(WriteFileAtomically(
+      dir.File("late.json"),
+      "{\"duration_s\": 4, \"inputs\": [{\"t\": 1e9, \"heading_deg\": 0}]}"));
   for (const auto& [verb, says] :
        std::vector<std::pair<std::string, std::string>>{
            {"circle --radius 1e9", "--radius 1000000000.0: expected metres"},
            {"circle --radius nan", "--radius nan"},
            {"steer " + dir.File("bad.json"), "inputs[0].speed -2"},
-           {"steer " + dir.File("empty.json"), "empty.json: not JSON"}}) {
+           {"steer " + dir.File("empty.json"), "empty.json: not JSON"},
+           // A misspelt key walked at the default speed, a "no" stopped, an
+           // input after the end kept the session waiting for it.
+           {"steer " + dir.File("sped.json"),
+            "inputs[0]: unknown key \"sped\""},
+           {"steer " + dir.File("stop.json"), "inputs[0].stop 'no'"},
+           {"steer " + dir.File("late.json"),
+            "1 input(s) after duration_s 4 s"}}) {
     const CommandResult r = Python(verb);
     EXPECT_EQ(r.exit_code, 2) << verb << ": " << r.output;
     EXPECT_THAT(r.output, ::testing::HasSubstr(says)) << verb;
     EXPECT_THAT(r.output, ::testing::Not(::testing::HasSubstr("Traceback")));
   }
+}
+
+// A steering timeline plays to its duration however long its inputs are
+// apart: the server ends a session it hears nothing from for
+// --steer-idle-timeout-s, so between inputs the client repeats the newest (a
+// 40 s timeline with inputs at 0 and 2 s ended, exit 0, after 32 s). A
+// session the server's own limit ends first says so and exits 4.
+TEST_F(ScriptedClientTest, PythonSteerPlaysTheWholeTimelineOrSaysItDidNot) {
+  StartDefaultServer(
+      {"--steer-idle-timeout-s", "1.5", "--max-steer-session-s", "5"});
+  ScratchDir dir("python-steer-idle");
+  ASSERT_OK(WriteFileAtomically(
+      dir.File("t.json"),
+      "{\"duration_s\": 4, \"inputs\": [{\"t\": 0, \"heading_deg\": 0}]}"));
+  const CommandResult whole = Python("steer " + dir.File("t.json"));
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+  EXPECT_THAT(whole.output, ::testing::HasSubstr("ended: client"));
+  EXPECT_THAT(whole.output, ::testing::ContainsRegex("frames \\(4\\.[0-9] s"));
+  ASSERT_OK(WriteFileAtomically(
+      dir.File("long.json"),
+      "{\"duration_s\": 8, \"inputs\": [{\"t\": 0, \"heading_deg\": 0}]}"));
+  const CommandResult cut = Python("steer " + dir.File("long.json"));
+  EXPECT_EQ(cut.exit_code, 4) << cut.output;
+  EXPECT_THAT(cut.output,
+              ::testing::HasSubstr("the session ended before the timeline's "
+                                   "8.0 s: session_limit after 5.0 s"));
 }
 
 // The container image's HEALTHCHECK command: exit 0 SERVING, 2 when nothing
