@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "client/app_drive.h"
 
 namespace motiongraph::client {
@@ -52,6 +53,14 @@ void OnConnectResult(AppState& state, NetworkPort& net,
                  absl::StrCat("Connected to ", c.settings.address, " (",
                               c.graphs.size(),
                               c.graphs.size() == 1 ? " graph)" : " graphs)"));
+      // A graph asked for by name (--graph) that the server does not list
+      // would otherwise be replaced by its first graph without a word.
+      if (const std::string missing = MissingGraph(state); !missing.empty()) {
+        PostNotice(state, NoticeLevel::kWarning,
+                   absl::StrCat("Graph '", missing, "' is not on this server (",
+                                ListedGraphs(state), "); using ",
+                                EffectiveGraph(state)));
+      }
     }
     return;
   }
@@ -246,6 +255,18 @@ std::string EffectiveGraph(const AppState& state) {
     if (g.name() == state.synthesis.graph) return g.name();
   }
   return graphs.empty() ? "" : graphs.front().name();
+}
+
+std::string MissingGraph(const AppState& state) {
+  const std::string& wanted = state.synthesis.graph;
+  if (wanted.empty() || state.connection.graphs.empty()) return "";
+  return EffectiveGraph(state) == wanted ? "" : wanted;
+}
+
+std::string ListedGraphs(const AppState& state) {
+  std::vector<std::string> names;
+  for (const auto& g : state.connection.graphs) names.push_back(g.name());
+  return absl::StrCat("it serves ", absl::StrJoin(names, ", "));
 }
 
 std::string RandomWalkBlockedReason(const AppState& state) {

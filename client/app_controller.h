@@ -60,6 +60,11 @@ void AdvancePlayback(AppState& state, double dt_s);
 // The graph a request will use: the selected one if listed, else the first (""
 // if none).
 std::string EffectiveGraph(const AppState& state);
+// The graph asked for by name (AppState::Synthesis::graph) when the connected
+// server lists graphs but not that one; "" otherwise.
+std::string MissingGraph(const AppState& state);
+// "it serves walk-run, b16": the connected server's graphs, for messages.
+std::string ListedGraphs(const AppState& state);
 
 }  // namespace motiongraph::client
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <span>
 
 #include "client/app_controller.h"
@@ -41,6 +42,14 @@ bool HeadlessDirector::BeforeFrame(AppState& state, NetworkPort& net) {
     if (status != ConnectionStatus::kConnected ||
         state.connection.graphs.empty())
       return false;
+    // --graph names a graph the server does not serve: a usage error, as
+    // the Python example's NOT_FOUND, not a walk on another graph.
+    if (const std::string missing = MissingGraph(state); !missing.empty()) {
+      std::fprintf(stderr,
+                   "motiongraph-client: --graph %s: not on this server (%s)\n",
+                   missing.c_str(), ListedGraphs(state).c_str());
+      return Finish(kExitUsage, kErrorFrames);
+    }
     const absl::Status s = plan_.drive         ? StartDrive(state, net)
                            : plan_.random_walk ? StartRandomWalk(state, net)
                                                : Generate(state, net);

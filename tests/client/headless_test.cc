@@ -51,6 +51,23 @@ TEST_F(HeadlessTest, UnreachableServerIsCapturedWithItsExitCode) {
   EXPECT_TRUE(director.done());
 }
 
+// --graph naming a graph the server does not serve: a usage error with a
+// warning on screen, never a walk on the server's first graph.
+TEST_F(HeadlessTest, AGraphTheServerDoesNotServeIsAUsageError) {
+  HeadlessDirector director({.frames = 60}, 0.0);
+  state_.synthesis.graph = "nope";
+  ApplyAction(state_, net_, Action::kPresetCircle);
+  Connect(state_, net_);
+  Answer(absl::OkStatus());
+  FramesUntilCapture(director);
+  EXPECT_EQ(director.exit_code(), kExitUsage);
+  EXPECT_EQ(net_.Count(Call::kSynthesize), 0) << "nothing was sent";
+  bool warned = false;
+  for (const auto& n : state_.notices)
+    warned |= n.text.find("'nope' is not on this server") != std::string::npos;
+  EXPECT_TRUE(warned);
+}
+
 TEST_F(HeadlessTest, GeneratesThenCapturesAfterThePlayedFrames) {
   HeadlessDirector director({.frames = 60}, 0.0);
   ApplyAction(state_, net_, Action::kPresetCircle);
