@@ -3,20 +3,33 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "client/app_controller.h"
 
 namespace motiongraph::client {
 namespace {
 
-bool GraphHasLabel(const AppState& state, const std::string& graph,
-                   const char* label) {
+// The motion kinds `graph` lists (none for an unlabelled graph).
+std::vector<std::string> GraphLabels(const AppState& state,
+                                     const std::string& graph) {
+  std::vector<std::string> labels;
   for (const v1::GraphSummary& g : state.connection.graphs) {
     if (g.name() != graph) continue;
     for (const std::string& l : g.labels()) {
-      if (l == label) return true;
+      if (!l.empty()) labels.push_back(l);
     }
+  }
+  return labels;
+}
+
+bool GraphHasLabel(const AppState& state, const std::string& graph,
+                   const char* label) {
+  for (const std::string& l : GraphLabels(state, graph)) {
+    if (l == label) return true;
   }
   return false;
 }
@@ -81,6 +94,17 @@ absl::Status StartDrive(AppState& state, NetworkPort& net) {
   net.StartSteer(s.stream_id, std::move(start));
   PostNotice(state, NoticeLevel::kInfo,
              "Driving: WASD or arrows (Shift runs, Space stops), or a gamepad");
+  // A labelled graph without standing motion (the server's walk-run) cannot
+  // stop: Space settles at its slowest walk, which looked like a bug.
+  const std::vector<std::string> labels = GraphLabels(state, graph);
+  if (!labels.empty() && !GraphHasLabel(state, graph, "idle") &&
+      !GraphHasLabel(state, graph, "stand") &&
+      !GraphHasLabel(state, graph, "stop")) {
+    PostNotice(state, NoticeLevel::kInfo,
+               absl::StrCat("Graph ", graph, " has no standing motion (",
+                            absl::StrJoin(labels, ", "),
+                            "): Space slows to its slowest walk"));
+  }
   return absl::OkStatus();
 }
 

@@ -53,7 +53,11 @@ bool HeadlessDirector::BeforeFrame(AppState& state, NetworkPort& net) {
     const absl::Status s = plan_.drive         ? StartDrive(state, net)
                            : plan_.random_walk ? StartRandomWalk(state, net)
                                                : Generate(state, net);
-    if (!s.ok()) return Finish(kExitUsage, kErrorFrames);
+    if (!s.ok()) {
+      std::fprintf(stderr, "motiongraph-client: %s\n",
+                   std::string(s.message()).c_str());
+      return Finish(kExitUsage, kErrorFrames);
+    }
     started_ = true;
     return false;
   }
@@ -64,8 +68,12 @@ bool HeadlessDirector::BeforeFrame(AppState& state, NetworkPort& net) {
   // A frame counts when the clock moved (or cannot move any more because the
   // motion ended).
   if (stream.frames() > 0 && (!clock.buffering() || stream.ended())) ++played_;
-  const bool enough =
-      played_ >= plan_.frames || (stream.ended() && !clock.playing());
+  // A drive's clock follows the server's real-time stream (it skips ahead
+  // when rendering falls behind), so there the frames are counted in motion
+  // time: --frames 250 captures at 4.17 s however slowly frames render.
+  const bool played = plan_.drive ? clock.time_s() >= plan_.frames * kFrameStepS
+                                  : played_ >= plan_.frames;
+  const bool enough = played || (stream.ended() && !clock.playing());
   if (!enough || (plan_.wait_summary && !stream.ended())) return false;
   if (stream.phase() == StreamPhase::kIncomplete) {
     // Keep what arrived on screen, but say it was not the whole motion.

@@ -77,10 +77,11 @@ std::optional<ClientOptions> ParseClientOptions(int argc, char** argv,
                  "Headless: generate a random walk of this many seconds "
                  "instead of a path");
   app.add_option("--seed", o.seed, "Random walk seed")->capture_default_str();
-  app.add_option("--drive", o.drive_script,
-                 "Headless: drive instead of synthesizing, holding keys over "
-                 "playback time, e.g. \"w:2,a:2,shift+a:1,space:1\" (keys w a "
-                 "s d up down left right shift space none, joined by +)");
+  CLI::Option* drive = app.add_option(
+      "--drive", o.drive_script,
+      "Headless: drive instead of synthesizing, holding keys over "
+      "playback time, e.g. \"w:2,a:2,shift+a:1,space:1\" (keys w a "
+      "s d up down left right shift space none, joined by +)");
   std::string size;
   app.add_option(
       "--size", size,
@@ -112,7 +113,8 @@ std::optional<ClientOptions> ParseClientOptions(int argc, char** argv,
       "--sidecar", o.sidecar,
       "Headless: also write projected path/trail/skeleton positions as JSON");
   app.add_option("--frames", o.frames,
-                 "Headless: playback frames (60 per second) before capture")
+                 "Headless: playback frames (60 per second) before capture; a "
+                 "drive counts them in motion time")
       ->check(CLI::Range(0, 1000000))
       ->capture_default_str();
   app.add_flag("--wait-summary", o.wait_summary,
@@ -144,6 +146,12 @@ std::optional<ClientOptions> ParseClientOptions(int argc, char** argv,
       exit_code = kExitUsage;
       return std::nullopt;
     }
+  }
+  if (drive->count() > 0 && o.drive_script.empty()) {
+    std::cerr << "motiongraph-client: --drive needs keys and seconds, e.g. "
+                 "\"w:2,a:2\"\n";
+    exit_code = kExitUsage;
+    return std::nullopt;
   }
   if (!o.path_file.empty() && !o.preset.empty()) {
     std::cerr << "motiongraph-client: --path and --preset are exclusive\n";

@@ -12,18 +12,10 @@
 namespace motiongraph::client {
 namespace {
 
+// The Metrics overlay's rows (panels.h).
 void Row(const char* name, const std::string& value,
          const char* tooltip = nullptr) {
-  ImGui::TableNextRow();
-  ImGui::TableNextColumn();
-  ImGui::TextColored(kColorMuted, "%s", name);
-  if (tooltip != nullptr && ImGui::IsItemHovered()) {
-    ImGui::SetTooltip("%s", tooltip);
-  }
-  ImGui::TableNextColumn();
-  ImGui::PushFont(MonoFont());
-  ImGui::TextUnformatted(value.c_str());
-  ImGui::PopFont();
+  MetricRow(name, value, tooltip);
 }
 
 std::string Ms(std::optional<double> s) {

@@ -37,24 +37,47 @@ void WrappedValue(const std::string& value) {
   ImGui::TextUnformatted(line.c_str());
 }
 
+// The overlay's rows, shorter to read below.
 void Row(const char* name, const std::string& value,
          const char* tooltip = nullptr) {
-  ImGui::TableNextRow();
-  ImGui::TableNextColumn();
-  ImGui::TextColored(kColorMuted, "%s", name);
-  if (tooltip != nullptr && ImGui::IsItemHovered())
-    ImGui::SetTooltip("%s", tooltip);
-  ImGui::TableNextColumn();
-  ImGui::PushFont(MonoFont());
-  // A value longer than the column wraps onto the next line instead of
-  // running past the overlay's edge (the cleanup and transition rows did at
-  // the default width).
-  WrappedValue(value);
-  ImGui::PopFont();
+  MetricRow(name, value, tooltip);
+}
+
+// How a drive ended, from its summary (SteerSummary.end_reason).
+std::string DriveEndText(const v1::SteerSummary& steer) {
+  switch (steer.end_reason()) {
+    case v1::SteerSummary::END_REASON_CLIENT:
+      return "ended here";
+    case v1::SteerSummary::END_REASON_SESSION_LIMIT:
+      return "at the server's session limit (--max-steer-session-s)";
+    case v1::SteerSummary::END_REASON_IDLE:
+      return "by the server: no input for --steer-idle-timeout-s";
+    case v1::SteerSummary::END_REASON_DRAINING:
+      return "by the server: it is shutting down";
+    default:
+      return "-";
+  }
+}
+
+// A drive's summary: what it was and how it ended. The path rows (deviation,
+// cross-track, feet, transitions' jumps, first chunk) mean nothing for it:
+// there is no path, and the server measures no feet or jumps for a drive.
+void DriveSummaryRows(const v1::StreamSummary& summary) {
+  const v1::Metrics& m = summary.metrics();
+  Row("Drive", DriveEndText(summary.steer()));
+  Row("Duration",
+      absl::StrFormat("%.2f s, %d frames", m.duration_s(), summary.frames()));
+  Row("Transitions", absl::StrFormat("%d (%d frames)", m.transitions_used(),
+                                     m.transition_frames()));
+  Row("Server time", absl::StrFormat("%.3f s", summary.server_wall_s()));
 }
 
 void ServerMetrics(const v1::StreamSummary& summary, bool random_walk) {
   const v1::Metrics& m = summary.metrics();
+  if (summary.has_steer()) {
+    DriveSummaryRows(summary);
+    return;
+  }
   if (!random_walk) {
     Row("RMS deviation", absl::StrFormat("%.3f m", m.rms_deviation_m()),
         "Root mean square distance between the root on the floor and the path "
@@ -142,6 +165,22 @@ void ServerMetrics(const v1::StreamSummary& summary, bool random_walk) {
 }
 
 }  // namespace
+
+void MetricRow(const char* name, const std::string& value,
+               const char* tooltip) {
+  ImGui::TableNextRow();
+  ImGui::TableNextColumn();
+  ImGui::TextColored(kColorMuted, "%s", name);
+  if (tooltip != nullptr && ImGui::IsItemHovered())
+    ImGui::SetTooltip("%s", tooltip);
+  ImGui::TableNextColumn();
+  ImGui::PushFont(MonoFont());
+  // A value longer than the column wraps onto the next line instead of
+  // running past the overlay's edge (the cleanup, transition and drive rows
+  // did at the default width).
+  WrappedValue(value);
+  ImGui::PopFont();
+}
 
 void DrawMetricsPanel(AppState& state, const UiLayout& layout) {
   if (!state.view.show_metrics) return;

@@ -228,7 +228,10 @@ void DrawSynthesisPanel(AppState& state) {
   }
   if (driving) {
     ImGui::TextColored(kColorMuted, "Driving: Stop it in the Drive section");
-  } else if (s.stream.phase() != StreamPhase::kIdle) {
+  } else if (s.stream.phase() != StreamPhase::kIdle &&
+             state.drive.stream_id != s.stream_id) {
+    // (A drive that ended has no search progress: its line below says how
+    // it ended.)
     const double progress = s.stream.progress();
     const std::string overlay =
         s.random_walk

@@ -40,6 +40,10 @@ void DrawGraphsTable(AppState& state);
 void DrawPathPanel(AppState& state);
 void DrawSynthesisPanel(AppState& state);
 void DrawMetricsPanel(AppState& state, const UiLayout& layout);
+// One name/value row of the Metrics overlay's table (its value wrapped at
+// spaces to the column; the tooltip on the name).
+void MetricRow(const char* name, const std::string& value,
+               const char* tooltip = nullptr);
 void DrawTimeline(AppState& state, const UiLayout& layout);
 
 // Overlays in the 3D view: connection/stream error banner, shader errors,
