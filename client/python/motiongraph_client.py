@@ -327,6 +327,19 @@ def write_json(path, header, frames, summary):
         json.dump(doc, f)
 
 
+def check_out(args):
+    """--out names a .bvh or .json file in a folder that exists: said before any
+    synthesis, not after it (an "out.txt" was written as BVH)."""
+    out = getattr(args, "out", "")
+    if not out:
+        return
+    if not out.lower().endswith((".bvh", ".json")):
+        raise InvalidInput("--out %s: expected a .bvh or .json file name" % out)
+    folder = os.path.dirname(os.path.abspath(out))
+    if not os.path.isdir(folder):
+        raise InvalidInput("--out %s: no such folder %s" % (out, folder))
+
+
 def save(args, header, frames, summary):
     if not args.out:
         return
@@ -343,10 +356,12 @@ def cmd_list(args, stub):
     response = stub.ListGraphs(pb.ListGraphsRequest(), metadata=metadata(args),
                                timeout=args.timeout)
     for g in response.graphs:
+        labels = [l for l in g.labels if l]
         print("%s: skeleton %s, %.0f Hz, %d clips, %d frames, %d nodes, %d edges, "
-              "%d transitions, %.1f%% kept, window %.3f s"
+              "%d transitions, %.1f%% kept, window %.3f s, motion kinds: %s"
               % (g.name, g.skeleton_name, g.frame_rate_hz, g.clips, g.database_frames,
-                 g.nodes, g.edges, g.transitions, 100 * g.frames_kept_fraction, g.window_s))
+                 g.nodes, g.edges, g.transitions, 100 * g.frames_kept_fraction, g.window_s,
+                 ", ".join(labels) if labels else "none (unlabelled)"))
     for f in response.failed_graphs:
         print("%s: FAILED to load (%s): %s" % (f.name, f.origin, f.error))
 
@@ -933,6 +948,7 @@ def main():
     try:
         if args.verb == "health":
             return cmd_health(args, channel)
+        check_out(args)
         stub = pb_grpc.MotionGraphServiceStub(channel)
         code = {"list": cmd_list, "skeleton": cmd_skeleton, "circle": cmd_circle,
                 "path": cmd_path, "random": cmd_random, "steer": cmd_steer,
