@@ -150,10 +150,14 @@ void ServerMetrics(const v1::StreamSummary& summary, bool random_walk) {
                       m.max_cross_track_m()),
       "Distance from the root to the nearest point of the path, whatever the "
       "timing: how far the character strays from the drawn line");
-  Row("Path left out", absl::StrFormat("%.3f m", m.max_path_miss_m()),
-      "The farthest any point of the drawn path is from the walk: a corner "
-      "cut, a loop or a spike not walked. Beyond the follow tolerance the walk "
-      "did not follow");
+  Row("Path left out",
+      m.follow_tolerance_m() > 0
+          ? absl::StrFormat("%.3f m (tolerance %.2f m)", m.max_path_miss_m(),
+                            m.follow_tolerance_m())
+          : absl::StrFormat("%.3f m", m.max_path_miss_m()),
+      "How far the drawn path gets from the walk when both are traced in "
+      "order: a corner cut, a loop, a spike or a retraced stretch not walked. "
+      "Beyond the follow tolerance the walk did not follow");
   std::string outcome = OutcomeText(summary);
   if (!random_walk && summary.outcome() != v1::OUTCOME_REACHED_END &&
       summary.outcome() != v1::OUTCOME_UNSPECIFIED) {

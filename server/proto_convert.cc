@@ -70,6 +70,7 @@ void MetricsToProto(const SynthesisMetrics& m, motiongraph::v1::Metrics* out) {
   out->set_rms_cross_track_m(m.rms_cross_track_m);
   out->set_max_cross_track_m(m.max_cross_track_m);
   out->set_max_path_miss_m(m.max_path_miss_m);
+  out->set_follow_tolerance_m(m.follow_tolerance_m);
   out->set_planted_drift_m_s(m.planted_drift_m_s);
   out->set_max_planted_speed_m_s(m.max_planted_speed_m_s);
   out->set_contact_frames(m.contact_joint_frames);

@@ -396,9 +396,11 @@ def report(header, frames, summary, timing):
              1000 * (timing["first_chunk_s"] or 0), 1000 * timing["total_s"]))
     if header.path_length_m > 0:
         print("  RMS deviation %.4f m, max %.3f m, cross-track RMS %.4f m, max %.3f m, "
-              "a point of the path %.3f m from the walk, search CPU %.1f ms"
+              "the path traced in order %.3f m from the walk (tolerance %.2f m), "
+              "search CPU %.1f ms"
               % (m.rms_deviation_m, m.max_deviation_m, m.rms_cross_track_m,
-                 m.max_cross_track_m, m.max_path_miss_m, 1000 * m.search_cpu_s))
+                 m.max_cross_track_m, m.max_path_miss_m, m.follow_tolerance_m,
+                 1000 * m.search_cpu_s))
     print("  footslide per transition frame %.4f m, %d transitions"
           % (m.avg_footslide_per_transition_frame_m, m.transitions_used))
     print("  feet: planted drift %.3f cm per contact frame (%.4f m/s), skate ratio %.3f; "

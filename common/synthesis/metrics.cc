@@ -144,20 +144,38 @@ class PolylineDistance {
 double MaxPathMissM(const Clip& motion, const Path& path, double end_m) {
   if (motion.num_frames() == 0) return 0;
   constexpr double kMaxSamples = 2000;
+  const int frames = motion.num_frames();
   std::vector<glm::dvec2> track;
-  track.reserve(motion.num_frames());
+  track.reserve(frames);
   for (const glm::vec3& r : motion.root_positions) track.emplace_back(r.x, r.z);
-  const PolylineDistance to_track(track);
   // The last end_m of the path is left to the halting rule.
   const double last = std::max(0.0, path.length_m() - std::max(0.0, end_m));
   const double spacing = std::max(0.05, last / kMaxSamples);
-  double worst = 0;
+  // In order: the smallest e such that the samples, taken in order, can be
+  // given steps of the track (the segments between consecutive frames) that
+  // never go back in time, each within e of its sample. best[j]: the smallest
+  // worst squared distance over such assignments of the samples so far whose
+  // last step is at most j (a running minimum over j, so the steps never go
+  // back); per sample, linear in the frames.
+  if (track.size() == 1) track.push_back(track.front());
+  const int steps = static_cast<int>(track.size()) - 1;
+  std::vector<double> best(steps, 0.0);
   for (double arc = 0;; arc += spacing) {
     const bool end = arc >= last;
-    worst = std::max(worst, to_track.Distance(path.At(end ? last : arc)));
+    const glm::dvec2 q = path.At(end ? last : arc);
+    double running = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < steps; ++j) {
+      const glm::dvec2 a = track[j], ab = track[j + 1] - a;
+      const double len2 = glm::dot(ab, ab);
+      const double u =
+          len2 > 0 ? std::clamp(glm::dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
+      const glm::dvec2 d = a + u * ab - q;
+      running = std::min(running, std::max(best[j], glm::dot(d, d)));
+      best[j] = running;
+    }
     if (end) break;
   }
-  return worst;
+  return std::sqrt(best.back());
 }
 
 namespace {
@@ -326,6 +344,7 @@ std::string MetricsToJson(const SynthesisMetrics& m, bool pretty) {
   w.Key("rms_cross_track_m").Number(m.rms_cross_track_m);
   w.Key("max_cross_track_m").Number(m.max_cross_track_m);
   w.Key("max_path_miss_m").Number(m.max_path_miss_m);
+  w.Key("follow_tolerance_m").Number(m.follow_tolerance_m);
   w.Key("transitions_used").Int(m.transitions_used);
   w.Key("transition_frames").Int(m.transition_frames);
   w.Key("avg_footslide_per_transition_frame_m")

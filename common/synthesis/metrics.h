@@ -85,12 +85,16 @@ struct SynthesisMetrics {
   // and largest, metres.
   double rms_cross_track_m = 0;
   double max_cross_track_m = 0;
-  // The other way round (path synthesis): the largest distance from a point
-  // of the path to the root's track, metres (MaxPathMissM, the path's last
-  // halt radius left out: a walk may halt anywhere within it of the end): how
-  // much of the path the walk left out (a corner cut, a loop or an
-  // out-and-back spike skipped, an unfinished end).
+  // The other way round (path synthesis): how far the path gets from the
+  // root's track when both are traced in order, metres (MaxPathMissM, the
+  // path's last halt radius left out: a walk may halt anywhere within it of
+  // the end): how much of the path the walk left out (a corner cut, a loop,
+  // an out-and-back spike or a retraced stretch skipped, an unfinished end).
   double max_path_miss_m = 0;
+  // The follow tolerance the outcome was judged with (path synthesis;
+  // FollowToleranceFor: the request's, or a quarter of a small drawing's
+  // size), metres.
+  double follow_tolerance_m = 0;
   int transitions_used = 0;
   int transition_frames = 0;
   double avg_footslide_per_transition_frame_m = 0;
@@ -188,10 +192,14 @@ SynthesisMetrics ComputeMetrics(const MotionGraph& graph,
                                 const Path* path = nullptr,
                                 const SourceMotionStats* source = nullptr);
 
-// The largest distance from a point of `path` up to `end_m` before its end
-// to the root's track (the polyline through every frame's root of `motion`),
-// metres. The path is sampled every 5 cm (coarser beyond 2,000 samples: every
-// 10 cm on a 200 m path).
+// How far `path`, up to `end_m` before its end, gets from the root's track
+// when both are traced in order, metres: the smallest e such that every
+// sample of the path can be given a frame of `motion`, the frames never
+// going back in time, each root within e of its sample (a one-sided discrete
+// Fréchet distance). Nearest-point distance alone called a walk that skipped
+// half of a drawing that doubles back on itself "followed": every drawn
+// point was near some part of it. The path is sampled every 5 cm (coarser
+// beyond 2,000 samples: every 10 cm on a 200 m path); time samples × frames.
 double MaxPathMissM(const Clip& motion, const Path& path, double end_m);
 
 // Distance from p to the nearest point of the path's polyline (metres).

@@ -135,7 +135,13 @@ inline constexpr NumericParameter kFollowTolerance{
     100.0,
     false,
     "Report 'cannot follow' when the character strays further than this from "
-    "the path, or passes no nearer than this to some point of it"};
+    "the path, or passes no nearer than this to some point of it (at most a "
+    "quarter of the drawn path's size)"};
+
+// A drawing smaller than four follow tolerances is held to a quarter of its
+// size (its bounding box's diagonal) instead: a 0.3 m circle walked as a
+// 1.7 m loop strayed 0.86 m and, within the 1 m tolerance, "followed".
+inline constexpr double kFollowToleranceShareOfSize = 0.25;
 
 }  // namespace search_parameters
 }  // namespace motiongraph

@@ -130,14 +130,26 @@ std::vector<glm::dvec2> ThinnedPathPoints(const Path& path, double spacing_m) {
   return out;
 }
 
+double FollowToleranceFor(const Path& drawn, double tolerance_m) {
+  const auto points = drawn.points();
+  if (points.empty()) return tolerance_m;
+  glm::dvec2 lo = points.front(), hi = points.front();
+  for (const glm::dvec2& p : points) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  return std::min(tolerance_m, search_parameters::kFollowToleranceShareOfSize *
+                                   glm::length(hi - lo));
+}
+
 Outcome PathOutcome(const SearchResult& search, const SynthesisMetrics& m,
-                    const SynthesisOptions& options) {
+                    double follow_tolerance_m) {
   if (search.cancelled) return Outcome::kCancelled;
   if (search.motion_cap) return Outcome::kMotionCap;
   if (search.overshoot) return Outcome::kOvershoot;
   if (search.diverged || !search.halted ||
-      m.max_cross_track_m > options.follow_tolerance_m ||
-      m.max_path_miss_m > options.follow_tolerance_m) {
+      m.max_cross_track_m > follow_tolerance_m ||
+      m.max_path_miss_m > follow_tolerance_m) {
     return Outcome::kCannotFollow;
   }
   if (search.expansion_guard || search.time_guard) return Outcome::kGuard;
@@ -213,7 +225,10 @@ absl::StatusOr<SynthesisResult> SynthesizePath(
       ThinnedPathPoints(result.search.followed_path, 0.05);
   result.metrics.followed_path_length_m =
       result.search.followed_path.length_m();
-  result.metrics.outcome = PathOutcome(result.search, result.metrics, options);
+  result.metrics.follow_tolerance_m =
+      FollowToleranceFor(path, options.follow_tolerance_m);
+  result.metrics.outcome = PathOutcome(result.search, result.metrics,
+                                       result.metrics.follow_tolerance_m);
   return result;
 }
 

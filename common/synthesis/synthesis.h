@@ -155,10 +155,16 @@ absl::StatusOr<SynthesisResult> SynthesizeRandomWalk(
     const PreparedGraph& graph, const RandomWalkOptions& options,
     const MotionChunkCallback& on_chunk = {});
 
+// The follow tolerance a drawn path is held to: `tolerance_m`, or a quarter
+// of the drawing's size (its bounding box's diagonal) when that is smaller
+// (search_parameters::kFollowToleranceShareOfSize).
+double FollowToleranceFor(const Path& drawn, double tolerance_m);
+
 // The outcome of a path synthesis from the search's flags and the metrics
-// (see outcome.h for the order of the checks).
+// (see outcome.h for the order of the checks), with the follow tolerance
+// FollowToleranceFor gave.
 Outcome PathOutcome(const SearchResult& search, const SynthesisMetrics& metrics,
-                    const SynthesisOptions& options);
+                    double follow_tolerance_m);
 
 // Every `step`-th point of the path (step = spacing_m / path spacing, at least
 // 1) and its last point: the path as followed, light enough for headers and

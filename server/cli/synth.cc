@@ -43,8 +43,13 @@ std::string OutcomeLine(const SynthesisMetrics& m) {
   if (m.outcome == Outcome::kCannotFollow) {
     absl::StrAppendFormat(&line, " (%.2f m from the path at worst",
                           m.max_cross_track_m);
-    absl::StrAppendFormat(&line, "; a point of the path %.2f m from the walk",
+    absl::StrAppendFormat(&line,
+                          "; the path %.2f m from the walk traced in order",
                           m.max_path_miss_m);
+    absl::StrAppendFormat(&line,
+                          "; follow tolerance %.2f m (at most a quarter of "
+                          "the drawing's size)",
+                          m.follow_tolerance_m);
     if (m.diverged) {
       line += "; the search stopped a walk that stayed off the path";
     }
@@ -72,8 +77,8 @@ void PrintMetrics(const SynthesisMetrics& m, const Skeleton& skeleton,
         m.total_path_error_m2, m.mean_path_error_m2, m.rms_deviation_m,
         m.max_deviation_m);
     std::printf(
-        "  cross-track: RMS %.4f m, max %.3f m; the path's farthest point "
-        "from the walk %.3f m\n",
+        "  cross-track: RMS %.4f m, max %.3f m; the path traced in order at "
+        "most %.3f m from the walk\n",
         m.rms_cross_track_m, m.max_cross_track_m, m.max_path_miss_m);
     std::printf(
         "  (measured against the drawn path, %.2f m; the search followed its "

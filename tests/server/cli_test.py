@@ -125,7 +125,7 @@ class CliTest(unittest.TestCase):
         self.assertFalse(m["followed"])
         self.assertLess(m["max_cross_track_m"], 1.0)
         self.assertGreater(m["max_path_miss_m"], 1.0)
-        self.assertIn("a point of the path", out)
+        self.assertIn("from the walk traced in order", out)
         # A halt radius larger than the tolerance leaves the end to the
         # halting rule: a walk that halts 2 m short of a line's end followed.
         _, ln = self.synth("--line", "12", "--halt-radius", "2")
@@ -252,6 +252,8 @@ class CliTest(unittest.TestCase):
         with open(os.path.join(data, "16_13.amc"), "w") as f:
             f.write(text[:text.index("upperback", len(text) // 2) + 14])
         out = os.path.join(WORK, "cli-truncated.mgraph")
+        if os.path.exists(out):
+            os.remove(out)
         data_dir = os.path.dirname(data)
         r = run("build", "--data", data_dir, "--quiet", "--out", out)
         self.assertEqual(r.returncode, 2, r.stdout + r.stderr)

@@ -296,6 +296,7 @@ TEST(ProtoConvertTest, CarriesTheCleanupAndPathNumbers) {
   m.max_speed_limited_lag_m = 0.012;
   m.max_rotation_speed_over_source_max = 0.93;
   m.max_path_miss_m = 0.42;
+  m.follow_tolerance_m = 0.21;
   motiongraph::v1::Metrics out;
   MetricsToProto(m, &out);
   EXPECT_TRUE(out.cleanup());
@@ -306,6 +307,7 @@ TEST(ProtoConvertTest, CarriesTheCleanupAndPathNumbers) {
   EXPECT_DOUBLE_EQ(out.max_speed_limited_lag_m(), 0.012);
   EXPECT_DOUBLE_EQ(out.max_rotation_speed_over_source_max(), 0.93);
   EXPECT_DOUBLE_EQ(out.max_path_miss_m(), 0.42);
+  EXPECT_DOUBLE_EQ(out.follow_tolerance_m(), 0.21);
 }
 
 TEST(ProtoConvertTest, ThinsHeaderPathsToTenCentimetres) {

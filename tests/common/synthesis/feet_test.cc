@@ -615,6 +615,22 @@ TEST(PathMetricsTest, CrossTrackAndThePathLeftOutOfAKnownTrack) {
   EXPECT_NEAR(MaxPathMissM(m, ell, 0.3), 0.7, 1e-3);
   // A walk that halted within the halt radius has left nothing out.
   EXPECT_NEAR(MaxPathMissM(m, ell, 1.0), 0.0, 1e-3);
+  // A drawing that doubles back (2 m out along x, then back beside itself):
+  // every drawn point is near the track, but traced in order the way back
+  // comes after the walk's end. The best the walk can be matched is to wait
+  // half way: the drawing's tip and its end (0.3 m short of the start, the
+  // halt radius) are both 0.85 m from that point.
+  ASSERT_OK_AND_ASSIGN(
+      Path back, Path::FromPolyline(
+                     std::vector<glm::dvec2>{{0, 0}, {2, 0}, {0, 0.01}}, 0.01));
+  EXPECT_NEAR(MaxPathMissM(m, back, 0.3), 0.85, 0.005);
+  // Traced out and back, it is followed.
+  Clip there_and_back = m;
+  for (int f = 0; f < n; ++f) {
+    const float x = f < n / 2 ? 4.0f * f / n : 4.0f - 4.0f * f / n;
+    there_and_back.root_positions[f] = glm::vec3(x, 0.9f, 0.0f);
+  }
+  EXPECT_LT(MaxPathMissM(there_and_back, back, 0.3), 0.02);
 }
 
 TEST(PathMetricsTest, CrossTrackIsExactAgainstEverySegment) {

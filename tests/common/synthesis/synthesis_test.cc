@@ -179,43 +179,58 @@ TEST(SynthesizePathTest, OutcomesSayWhyAWalkDidNotFollow) {
                 absl::StatusCode::kInvalidArgument, "follow_tolerance_m 0 m");
 }
 
+// Small drawings are held to a quarter of their size: a 0.3 m circle (0.85 m
+// across its bounding box) to 0.21 m, not the 1 m that let a 1.7 m loop
+// "follow" it; a 1.41 m circle (3.99 m) nearly the 1 m, a 2 m one all of it.
+TEST(PathOutcomeTest, ASmallDrawingIsHeldToAQuarterOfItsSize) {
+  const auto circle = [](double r) {
+    return *Path::FromPolyline(CirclePath(r), 0.01);
+  };
+  EXPECT_NEAR(FollowToleranceFor(circle(0.3), 1.0), 0.25 * 0.6 * std::sqrt(2.0),
+              0.01);
+  EXPECT_NEAR(FollowToleranceFor(circle(1.41), 1.0), 0.997, 0.001);
+  EXPECT_DOUBLE_EQ(FollowToleranceFor(circle(2.0), 1.0), 1.0);
+  EXPECT_DOUBLE_EQ(FollowToleranceFor(circle(0.3), 0.1), 0.1);
+  const Path line = *Path::FromPolyline(LinePath(2.0), 0.01);
+  EXPECT_NEAR(FollowToleranceFor(line, 1.0), 0.5, 1e-9);
+}
+
 TEST(PathOutcomeTest, ChecksInTheDocumentedOrder) {
   SearchResult s;
   SynthesisMetrics m;
-  const SynthesisOptions o;
   s.halted = true;
-  EXPECT_EQ(PathOutcome(s, m, o), Outcome::kReachedEnd);
+  EXPECT_EQ(PathOutcome(s, m, 1.0), Outcome::kReachedEnd);
   s.time_guard = true;
-  EXPECT_EQ(PathOutcome(s, m, o), Outcome::kGuard);
+  EXPECT_EQ(PathOutcome(s, m, 1.0), Outcome::kGuard);
   EXPECT_TRUE(Followed(Outcome::kGuard));
   m.max_cross_track_m = 1.5;
-  EXPECT_EQ(PathOutcome(s, m, o), Outcome::kCannotFollow);
+  EXPECT_EQ(PathOutcome(s, m, 1.0), Outcome::kCannotFollow);
   // Near the line everywhere but a point of it far from the walk (a part
   // left out): did not follow either.
   m.max_cross_track_m = 0.1;
   m.max_path_miss_m = 1.5;
-  EXPECT_EQ(PathOutcome(s, m, o), Outcome::kCannotFollow);
+  EXPECT_EQ(PathOutcome(s, m, 1.0), Outcome::kCannotFollow);
   m.max_path_miss_m = 0.5;
-  EXPECT_EQ(PathOutcome(s, m, o), Outcome::kGuard);
+  EXPECT_EQ(PathOutcome(s, m, 1.0), Outcome::kGuard);
   m.max_cross_track_m = 1.5;
   s.cancelled = true;
-  EXPECT_EQ(PathOutcome(s, m, o), Outcome::kCancelled);
+  EXPECT_EQ(PathOutcome(s, m, 1.0), Outcome::kCancelled);
   s = {};
   s.overshoot = true;
-  EXPECT_EQ(PathOutcome(s, m, o), Outcome::kOvershoot);
+  EXPECT_EQ(PathOutcome(s, m, 1.0), Outcome::kOvershoot);
   s.motion_cap = true;
-  EXPECT_EQ(PathOutcome(s, m, o), Outcome::kMotionCap);
+  EXPECT_EQ(PathOutcome(s, m, 1.0), Outcome::kMotionCap);
   m = {};
   // A walk the search ended for staying off the path did not follow, even if
   // it halted.
   s = {};
   s.halted = true;
   s.diverged = true;
-  EXPECT_EQ(PathOutcome(s, m, o), Outcome::kCannotFollow);
+  EXPECT_EQ(PathOutcome(s, m, 1.0), Outcome::kCannotFollow);
   // Neither halted nor capped nor overshot (the search ended away from the
   // end): did not follow.
   s = {};
-  EXPECT_EQ(PathOutcome(s, m, o), Outcome::kCannotFollow);
+  EXPECT_EQ(PathOutcome(s, m, 1.0), Outcome::kCannotFollow);
   for (Outcome x : {Outcome::kReachedEnd, Outcome::kGuard, Outcome::kMotionCap,
                     Outcome::kOvershoot, Outcome::kCannotFollow,
                     Outcome::kCancelled, Outcome::kCompleted}) {
