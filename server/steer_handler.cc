@@ -162,9 +162,14 @@ grpc::Status SteerHandler::Run() {
           static_cast<long long>(limits.steer_idle_timeout_s * 1000)));
   if (!first.has_value()) {
     const bool closed = inbox->WaitReaderDone(std::chrono::milliseconds(0));
-    context_->TryCancel();
+    // Before any cancel of ours: the client closing its side at once is
+    // invalid input, not a timeout (cancelling first made CallGone true, so
+    // such a client saw CANCELLED and the log said it waited 30 s).
+    const bool gone = CallGone(context_);
+    // Unblocks a reader still waiting for the first message.
+    if (!closed) context_->TryCancel();
     FinishReader(*inbox, std::chrono::milliseconds(0));
-    if (closed && !CallGone(context_)) {
+    if (closed && !gone) {
       return GrpcError(absl::StatusCode::kInvalidArgument,
                        "the stream ended before its first message: a "
                        "session starts with `start` (graph and options)");

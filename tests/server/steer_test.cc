@@ -403,8 +403,24 @@ TEST_F(SteerTest, BadMessagesAreInvalidArgumentNamingTheField) {
     EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
     EXPECT_THAT(s.error_message(), ::testing::HasSubstr("message #1 is input"));
   }
+  // A client that closes its side without a message: invalid input, said to
+  // it (it once saw CANCELLED while the log said it waited 30 s).
+  {
+    auto context = MakeContext(std::chrono::seconds(10));
+    auto stream = stub_->Steer(context.get());
+    stream->WritesDone();
+    v1::SynthesizeResponse m;
+    while (stream->Read(&m)) {
+    }
+    const grpc::Status s = stream->Finish();
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT)
+        << s.error_message();
+    EXPECT_THAT(s.error_message(),
+                ::testing::HasSubstr("the stream ended before its first "
+                                     "message"));
+  }
   ASSERT_GE(WaitForNoActiveStreams(*stub_, std::chrono::seconds(3)), 0);
-  EXPECT_EQ(CountOf(Stats(*stub_), "Steer", "INVALID_ARGUMENT"), 12);
+  EXPECT_EQ(CountOf(Stats(*stub_), "Steer", "INVALID_ARGUMENT"), 13);
 }
 
 TEST_F(SteerTest, TokenAndDrain) {
