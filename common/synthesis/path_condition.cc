@@ -92,15 +92,16 @@ double DistanceToPolyline(const std::vector<glm::dvec2>& line, glm::dvec2 q) {
   return best;
 }
 
-// Whether every point of `drawn` lies within `bound` of the polyline `p`.
-// Both run the same way, so the segment that covers a point is near the one
-// that covered the point before it: each search starts there and widens up
-// to kCoverWindow segments either way, and only past that scans the whole
-// polyline (a point left out ends the check at once). Linear in the points
-// where the two match.
+// Whether `drawn`, traced in order, stays within `bound` of the polyline `p`:
+// each drawn point can be given a segment of `p` within `bound` of it, the
+// segments never going back along `p`. Nearest-point coverage alone let the
+// smoothing shrink a stretch drawn back and forth over itself (every drawn
+// point stays near what is left of it): a 2 m line drawn 50 times over became
+// 2.7 m. Greedy, each point taking the first segment from the previous one's
+// that is near enough (the earliest choice leaves the most for the points
+// after it), so linear in the points: a point left out ends the check.
 bool Covers(const std::vector<glm::dvec2>& p,
             const std::vector<glm::dvec2>& drawn, double bound) {
-  constexpr int kCoverWindow = 64;
   const double bound2 = bound * bound;
   const int segments = static_cast<int>(p.size()) - 1;
   const auto near = [&](int j, glm::dvec2 q) {
@@ -113,21 +114,94 @@ bool Covers(const std::vector<glm::dvec2>& p,
   };
   int cursor = 0;
   for (const glm::dvec2& q : drawn) {
-    int found = -1;
-    for (int k = 0; found < 0 && k <= kCoverWindow; ++k) {
-      if (cursor + k < segments && near(cursor + k, q)) {
-        found = cursor + k;
-      } else if (k > 0 && cursor - k >= 0 && near(cursor - k, q)) {
-        found = cursor - k;
-      }
-    }
-    for (int j = 0; found < 0 && j < segments; ++j) {
-      if (near(j, q)) found = j;
-    }
-    if (found < 0) return false;
-    cursor = found;
+    while (cursor < segments && !near(cursor, q)) ++cursor;
+    if (cursor == segments) return false;
   }
   return true;
+}
+
+// A spike drawn out and back (the heading reverses within a turning radius)
+// has no walkable turn in place, and the curve-shortening smoothing can only
+// shrink it from its tip. Each such tip becomes a keyhole: out along the
+// outbound leg to a junction J, a veer of kKeyholeVeerRad to one side, a
+// circle of the walking radius whose far point is the tip, the other way
+// round (180° + 2 veers), and back to the return leg: the way a walker turns
+// round on a path that goes out and back, never more than one radius from the
+// drawn line. The tip must reverse by more than kSpikeTurnRad over a radius
+// of arc either side (a 150° corner is rounded, not looped), with legs that
+// run straight within a quarter radius for the keyhole's length.
+constexpr double kSpikeTurnRad = 160.0 * M_PI / 180.0;
+constexpr double kKeyholeVeerRad = M_PI / 4;
+
+// Whether p[a..b] lies within `tolerance` of the line through p[a] and p[b].
+bool Straight(const std::vector<glm::dvec2>& p, int a, int b,
+              double tolerance) {
+  const glm::dvec2 ab = p[b] - p[a];
+  const double len = glm::length(ab);
+  if (len <= 0) return false;
+  const glm::dvec2 n(-ab.y / len, ab.x / len);
+  for (int i = a; i <= b; ++i) {
+    if (std::fabs(glm::dot(p[i] - p[a], n)) > tolerance) return false;
+  }
+  return true;
+}
+
+// `p` (resampled at h) with each out-and-back spike turned into a keyhole of
+// radius `radius` (see above), counted in `keyholes`; `p` itself when it has
+// none.
+std::vector<glm::dvec2> KeyholeSpikes(const std::vector<glm::dvec2>& p,
+                                      double h, double radius, int* keyholes) {
+  *keyholes = 0;
+  const int n = static_cast<int>(p.size());
+  const int k = std::max(2, static_cast<int>(std::lround(radius / h)));
+  // From the junction to the tip: the veer's straight run plus the radius.
+  const double reach_m = radius * (1.0 + 1.0 / std::sin(kKeyholeVeerRad));
+  const int d = static_cast<int>(std::ceil(reach_m / h));
+  std::vector<glm::dvec2> out;
+  int copied = 0;  // p[0, copied) is in out
+  for (int i = d; i + d < n; ++i) {
+    const glm::dvec2 in = p[i] - p[i - k], on = p[i + k] - p[i];
+    const double li = glm::length(in), lo = glm::length(on);
+    if (li < 0.8 * k * h || lo < 0.8 * k * h) continue;
+    if (std::acos(std::clamp(glm::dot(in, on) / (li * lo), -1.0, 1.0)) <=
+        kSpikeTurnRad)
+      continue;
+    // The tip: the point farthest from the junction within this reversal.
+    int tip = i;
+    for (int j = i; j < std::min(n - d, i + k); ++j) {
+      if (glm::distance(p[j], p[i - d]) > glm::distance(p[tip], p[i - d]))
+        tip = j;
+    }
+    const int a = tip - d, b = tip + d;
+    if (a < copied || b >= n || !Straight(p, a, tip, 0.25 * radius) ||
+        !Straight(p, tip, b, 0.25 * radius)) {
+      i = tip + k;
+      continue;
+    }
+    const glm::dvec2 junction = p[a];
+    const glm::dvec2 u = glm::normalize(p[tip] - junction);
+    const glm::dvec2 left(-u.y, u.x);
+    // Round the way that ends on the return leg's side (the circle is
+    // entered from the other side).
+    const double side = glm::dot(p[b] - junction, left) > 0 ? -1.0 : 1.0;
+    const glm::dvec2 centre =
+        junction + u * (glm::length(p[tip] - junction) - radius);
+    out.insert(out.end(), p.begin() + copied, p.begin() + a + 1);
+    const double from = M_PI / 2 + kKeyholeVeerRad;
+    const int steps =
+        std::max(8, static_cast<int>(std::ceil(2 * from * radius / h)));
+    for (int s = 0; s <= steps; ++s) {
+      const double phi = from - 2 * from * s / steps;
+      out.push_back(centre +
+                    radius * (std::cos(phi) * u + side * std::sin(phi) * left));
+    }
+    copied = b;
+    ++*keyholes;
+    i = b + k;
+  }
+  if (copied == 0) return p;
+  out.insert(out.end(), p.begin() + copied, p.end());
+  return out;
 }
 
 }  // namespace
@@ -147,10 +221,13 @@ Path WalkablePath(const Path& drawn, double min_radius_m,
       std::max(1, static_cast<int>(std::lround(min_radius_m / h)));
   const double r = min_radius_m / h;
   const int max_steps = static_cast<int>(std::ceil(4 * r * r));
-  std::vector<glm::dvec2> p = original, next;
+  std::vector<glm::dvec2> p =
+      KeyholeSpikes(original, h, min_radius_m, &rep.keyholes);
+  if (rep.keyholes > 0) p = Resample(p, h);
+  std::vector<glm::dvec2> next;
   bool tight = false;
   std::vector<char> mark = TightPoints(p, h, min_radius_m, w, reach, &tight);
-  if (!tight) return drawn;
+  if (!tight && rep.keyholes == 0) return drawn;
   const double max_miss = kMaxMissRadii * min_radius_m;
   while (tight && rep.steps < max_steps) {
     next = p;

@@ -22,7 +22,11 @@
 // path (a 150-degree corner rounded on the whole radius leaves its vertex
 // 2.86 radii away, and a spike drawn out and back would shrink from its tip
 // to nothing); what is left too tight then stays so (report.walkable false).
-// The end points never move.
+// Before the smoothing, a spike drawn out and back (the heading reversing by
+// more than 160° within a radius, on straight legs) is given a keyhole: a veer
+// to one side, a loop of the radius through the tip and back onto the return
+// leg, as a walker turns round; a walk that reversed on the bare spike strayed
+// 1.26 m from it. The end points never move.
 #ifndef MOTIONGRAPH_COMMON_SYNTHESIS_PATH_CONDITION_H_
 #define MOTIONGRAPH_COMMON_SYNTHESIS_PATH_CONDITION_H_
 
@@ -34,6 +38,9 @@ struct WalkablePathReport {
   // Smoothing steps taken (0: the path was already walkable and is returned
   // as it is).
   int steps = 0;
+  // Out-and-back spikes turned into keyholes (a loop of the radius at the
+  // tip) before the smoothing.
+  int keyholes = 0;
   // Whether every turn now meets the radius.
   bool walkable = true;
   // Largest distance of a conditioned point from the drawn path (metres).

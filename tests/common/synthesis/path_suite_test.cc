@@ -10,6 +10,7 @@
 #include "common/synthesis/metrics.h"
 #include "common/synthesis/path.h"
 #include "common/synthesis/path_condition.h"
+#include "common/synthesis/path_io.h"
 #include "tests/util/test_util.h"
 
 namespace motiongraph {
@@ -181,6 +182,48 @@ TEST(WalkablePathTest, NothingDrawnIsLeftOut) {
   EXPECT_GT(rep.steps, 0);
   EXPECT_LE(FarthestLeftOut(corner, rounded), 0.75 + 0.01);
   EXPECT_GT(FarthestLeftOut(corner, rounded), 0.5);  // It is still rounded.
+}
+
+// A spike drawn out and back turns round on a keyhole: a loop of the radius
+// through the tip, back onto the return leg, never more than a radius from
+// the drawn line, and walkable. A 150-degree corner is rounded, not looped.
+TEST(WalkablePathTest, AnOutAndBackSpikeTurnsRoundOnAKeyhole) {
+  for (const double back_x : {0.0, 0.3, -0.3}) {
+    SCOPED_TRACE(back_x);
+    ASSERT_OK_AND_ASSIGN(
+        Path spike,
+        Path::FromPolyline(
+            std::vector<glm::dvec2>{{0, 0}, {0, 5}, {back_x, 0.5}}, 0.01));
+    WalkablePathReport rep;
+    const Path kept = WalkablePath(spike, 0.5, &rep);
+    EXPECT_EQ(rep.keyholes, 1);
+    EXPECT_TRUE(rep.walkable);
+    EXPECT_LE(FarthestLeftOut(spike, kept), 0.5 + 0.02);
+    EXPECT_LT(DistanceToPath(kept, V(0, 5)), 0.05) << "it reaches the tip";
+    double strays = 0;
+    for (const V& q : kept.points())
+      strays = std::max(strays, DistanceToPath(spike, q));
+    EXPECT_LE(strays, 0.5 + 0.02);
+    // Longer than the drawing by the loop, less its cut-off legs.
+    EXPECT_GT(kept.length_m(), spike.length_m());
+  }
+  ASSERT_OK_AND_ASSIGN(Path corner,
+                       Path::FromPolyline(CornerSuitePath(150).points, 0.01));
+  WalkablePathReport rep;
+  WalkablePath(corner, 0.5, &rep);
+  EXPECT_EQ(rep.keyholes, 0);
+  // A 2 m line drawn 20 times over, back and forth: every drawn point stays
+  // near whatever is left of it, so the smoothing once shrank 40 m of it to
+  // 2.7 m. Traced in order nothing may be left out, so it keeps its length
+  // (every other reversal gets a keyhole: the ones between are too close).
+  ASSERT_OK_AND_ASSIGN(
+      Path shuttle,
+      Path::FromPolyline(ZigzagPath(2.0, 20, std::numbers::pi / 2), 0.01));
+  const Path walked = WalkablePath(shuttle, 0.5, &rep);
+  std::printf("[walkable] shuttle: %.2f of %.2f m, %d keyholes\n",
+              walked.length_m(), shuttle.length_m(), rep.keyholes);
+  EXPECT_GT(walked.length_m(), 0.8 * shuttle.length_m());
+  EXPECT_GE(rep.keyholes, 9);
 }
 
 }  // namespace

@@ -158,8 +158,9 @@ TEST(SynthesizePathTest, OutcomesSayWhyAWalkDidNotFollow) {
   EXPECT_EQ(r.motion.num_frames(), 0);
   EXPECT_EQ(r.metrics.frames, 0);
   // Out 5 m and back: the walk once "reached the end" after 0.33 s (the
-  // spike had been smoothed away). Now it walks the spike, and the path's
-  // farthest point from the walk is measured.
+  // spike had been smoothed away), then reversed on the spike 1.26 m off the
+  // line (cannot_follow). Now it turns round on a keyhole at the tip and
+  // follows, within about a turning radius of the line.
   ASSERT_OK_AND_ASSIGN(
       Path spike, Path::FromPolyline(
                       std::vector<glm::dvec2>{{0, 0}, {0, 5}, {0, 0.5}}, 0.01));
@@ -172,6 +173,8 @@ TEST(SynthesizePathTest, OutcomesSayWhyAWalkDidNotFollow) {
   EXPECT_GT(r.metrics.duration_s, 5.0);
   EXPECT_TRUE(r.metrics.halted);
   EXPECT_LT(r.metrics.max_path_miss_m, 1.0);
+  EXPECT_LT(r.metrics.max_cross_track_m, 0.8);
+  EXPECT_TRUE(Followed(r.metrics.outcome));
   // Out-of-range options are the search's InvalidArgument, naming the field.
   SynthesisOptions bad;
   bad.follow_tolerance_m = 0;
