@@ -721,6 +721,8 @@ def cmd_steer(args, stub):
         def wait_until(t):
             """Yields keep-alive repeats until motion time t; True if the call ended."""
             while True:
+                if summary_seen.is_set():
+                    return True  # The server ended it: close, send no more.
                 now = time.monotonic()
                 due = clock["t0"] + t
                 if now >= due:

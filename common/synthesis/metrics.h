@@ -92,8 +92,8 @@ struct SynthesisMetrics {
   // an out-and-back spike or a retraced stretch skipped, an unfinished end).
   double max_path_miss_m = 0;
   // The follow tolerance the outcome was judged with (path synthesis;
-  // FollowToleranceFor: the request's, or a quarter of a small drawing's
-  // size), metres.
+  // FollowToleranceFor: the request's, or a third of a small drawing's size
+  // but no less than its walkable version may leave out), metres.
   double follow_tolerance_m = 0;
   int transitions_used = 0;
   int transition_frames = 0;

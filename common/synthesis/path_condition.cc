@@ -15,10 +15,10 @@ constexpr double kWindowM = 0.2;
 // A stretch is too tight when it turns this much faster than 1 / radius (so
 // a circle of exactly the radius, drawn as a polygon, is left alone).
 constexpr double kTolerance = 1.05;
-// The smoothing stops before any drawn point is farther than this many radii
-// from the walkable path (a 150-degree corner rounded on the full radius
-// leaves its tip 2.86 radii away; a spike drawn out and back would vanish).
-constexpr double kMaxMissRadii = 1.5;
+// (The smoothing stops before any drawn point is farther than
+// kWalkableMaxMissRadii from the walkable path: a 150-degree corner rounded on
+// the full radius leaves its tip 2.86 radii away; a spike drawn out and back
+// would vanish.)
 // Laplacian step size (0.5: each point moves half way to its neighbours'
 // midpoint).
 constexpr double kStep = 0.5;
@@ -129,8 +129,16 @@ bool Covers(const std::vector<glm::dvec2>& p,
 // round on a path that goes out and back, never more than one radius from the
 // drawn line. The tip must reverse by more than kSpikeTurnRad over a radius
 // of arc either side (a 150° corner is rounded, not looped), with legs that
-// run straight within a quarter radius for the keyhole's length.
-constexpr double kSpikeTurnRad = 160.0 * M_PI / 180.0;
+// run straight within a quarter radius for the keyhole's length and a radius
+// more. Measured on out-and-back spikes of 5 m: from 164.5° on the keyhole
+// stays (12 smoothing steps, walkable; 164° measures as less over the
+// window and is not looped); at 160–163° the return leg's offset
+// at the junction left a corner whose smoothing ate the loop (300 steps, not
+// walkable), and so did a corner of the drawing within a radius of the
+// junction (a spike of 1.2–2 m off a straight line). Elsewhere the spike is
+// left to the smoothing, which the in-order coverage guard keeps from
+// shrinking it more than 1.5 radii.
+constexpr double kSpikeTurnRad = 164.5 * M_PI / 180.0;
 constexpr double kKeyholeVeerRad = M_PI / 4;
 
 // Whether p[a..b] lies within `tolerance` of the line through p[a] and p[b].
@@ -173,8 +181,12 @@ std::vector<glm::dvec2> KeyholeSpikes(const std::vector<glm::dvec2>& p,
         tip = j;
     }
     const int a = tip - d, b = tip + d;
-    if (a < copied || b >= n || !Straight(p, a, tip, 0.25 * radius) ||
-        !Straight(p, tip, b, 0.25 * radius)) {
+    // Straight a radius beyond the junctions too: a corner there would be
+    // smoothed into the loop.
+    const int room_a = a - k, room_b = b + k;
+    if (a < copied || room_a < 0 || room_b >= n ||
+        !Straight(p, room_a, tip, 0.25 * radius) ||
+        !Straight(p, tip, room_b, 0.25 * radius)) {
       i = tip + k;
       continue;
     }
@@ -228,7 +240,7 @@ Path WalkablePath(const Path& drawn, double min_radius_m,
   bool tight = false;
   std::vector<char> mark = TightPoints(p, h, min_radius_m, w, reach, &tight);
   if (!tight && rep.keyholes == 0) return drawn;
-  const double max_miss = kMaxMissRadii * min_radius_m;
+  const double max_miss = kWalkableMaxMissRadii * min_radius_m;
   while (tight && rep.steps < max_steps) {
     next = p;
     for (std::size_t i = 1; i + 1 < p.size(); ++i) {
@@ -249,8 +261,9 @@ Path WalkablePath(const Path& drawn, double min_radius_m,
       rep.max_shift_m =
           std::max(rep.max_shift_m, DistanceToPolyline(original, q));
   }
-  // The smoothed path is no longer than the drawn one, which was accepted;
-  // its resampled points may be more than a drawn file's limit allows.
+  // The drawn path was accepted; the walkable one may be longer by its
+  // keyholes, and its resampled points may be more than a drawn file's limit
+  // allows.
   PathLimits limits;
   limits.max_points = std::numeric_limits<int>::max();
   limits.max_length_m = std::numeric_limits<double>::infinity();

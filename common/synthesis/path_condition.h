@@ -23,7 +23,7 @@
 // 2.86 radii away, and a spike drawn out and back would shrink from its tip
 // to nothing); what is left too tight then stays so (report.walkable false).
 // Before the smoothing, a spike drawn out and back (the heading reversing by
-// more than 160° within a radius, on straight legs) is given a keyhole: a veer
+// more than 164.5° within a radius, on straight legs) is given a keyhole: a veer
 // to one side, a loop of the radius through the tip and back onto the return
 // leg, as a walker turns round; a walk that reversed on the bare spike strayed
 // 1.26 m from it. The end points never move.
@@ -33,6 +33,10 @@
 #include "common/synthesis/path.h"
 
 namespace motiongraph {
+
+// The walkable version leaves no drawn point farther than this many radii
+// from it (the smoothing stops first; see above).
+inline constexpr double kWalkableMaxMissRadii = 1.5;
 
 struct WalkablePathReport {
   // Smoothing steps taken (0: the path was already walkable and is returned

@@ -135,13 +135,18 @@ inline constexpr NumericParameter kFollowTolerance{
     100.0,
     false,
     "Report 'cannot follow' when the character strays further than this from "
-    "the path, or passes no nearer than this to some point of it (at most a "
-    "quarter of the drawn path's size)"};
+    "the path, or the path traced in order gets further than this from the "
+    "walk (less for a drawing under 3 m across: a third of its size, not "
+    "below what its walkable version may leave out)"};
 
-// A drawing smaller than four follow tolerances is held to a quarter of its
-// size (its bounding box's diagonal) instead: a 0.3 m circle walked as a
-// 1.7 m loop strayed 0.86 m and, within the 1 m tolerance, "followed".
-inline constexpr double kFollowToleranceShareOfSize = 0.25;
+// A drawing smaller than three follow tolerances is held to a third of its
+// size (its bounding box's diagonal) instead, but never to less than its
+// walkable version may leave out (kWalkableMaxMissRadii turning radii): a
+// 0.3 m circle walked as a 1.7 m loop strayed 0.86 m and, within the 1 m
+// tolerance, "followed". A quarter of the size with no floor failed walks
+// that follow their walkable version well (corner-150 of the hard-path
+// suite: 0.87 m against 0.84 m; a 1.5 m spike on its keyhole).
+inline constexpr double kFollowToleranceShareOfSize = 1.0 / 3.0;
 
 }  // namespace search_parameters
 }  // namespace motiongraph

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "common/synthesis/motion_stream.h"
+#include "common/synthesis/path_condition.h"
 
 namespace motiongraph {
 namespace {
@@ -130,7 +131,8 @@ std::vector<glm::dvec2> ThinnedPathPoints(const Path& path, double spacing_m) {
   return out;
 }
 
-double FollowToleranceFor(const Path& drawn, double tolerance_m) {
+double FollowToleranceFor(const Path& drawn, double tolerance_m,
+                          double walkable_radius_m) {
   const auto points = drawn.points();
   if (points.empty()) return tolerance_m;
   glm::dvec2 lo = points.front(), hi = points.front();
@@ -138,8 +140,11 @@ double FollowToleranceFor(const Path& drawn, double tolerance_m) {
     lo = glm::min(lo, p);
     hi = glm::max(hi, p);
   }
-  return std::min(tolerance_m, search_parameters::kFollowToleranceShareOfSize *
-                                   glm::length(hi - lo));
+  const double share =
+      search_parameters::kFollowToleranceShareOfSize * glm::length(hi - lo);
+  const double walkable =
+      kWalkableMaxMissRadii * std::max(0.0, walkable_radius_m);
+  return std::min(tolerance_m, std::max(share, walkable));
 }
 
 Outcome PathOutcome(const SearchResult& search, const SynthesisMetrics& m,
@@ -225,8 +230,8 @@ absl::StatusOr<SynthesisResult> SynthesizePath(
       ThinnedPathPoints(result.search.followed_path, 0.05);
   result.metrics.followed_path_length_m =
       result.search.followed_path.length_m();
-  result.metrics.follow_tolerance_m =
-      FollowToleranceFor(path, options.follow_tolerance_m);
+  result.metrics.follow_tolerance_m = FollowToleranceFor(
+      path, options.follow_tolerance_m, search.min_turn_radius_m);
   result.metrics.outcome = PathOutcome(result.search, result.metrics,
                                        result.metrics.follow_tolerance_m);
   return result;

@@ -155,10 +155,12 @@ absl::StatusOr<SynthesisResult> SynthesizeRandomWalk(
     const PreparedGraph& graph, const RandomWalkOptions& options,
     const MotionChunkCallback& on_chunk = {});
 
-// The follow tolerance a drawn path is held to: `tolerance_m`, or a quarter
-// of the drawing's size (its bounding box's diagonal) when that is smaller
-// (search_parameters::kFollowToleranceShareOfSize).
-double FollowToleranceFor(const Path& drawn, double tolerance_m);
+// The follow tolerance a drawn path is held to: `tolerance_m`, or a third of
+// the drawing's size (its bounding box's diagonal) when that is smaller, but
+// not below what its walkable version (turning radius `walkable_radius_m`)
+// may leave out (search_parameters::kFollowToleranceShareOfSize).
+double FollowToleranceFor(const Path& drawn, double tolerance_m,
+                          double walkable_radius_m);
 
 // The outcome of a path synthesis from the search's flags and the metrics
 // (see outcome.h for the order of the checks), with the follow tolerance

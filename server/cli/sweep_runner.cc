@@ -7,6 +7,8 @@
 #include "absl/strings/str_cat.h"
 #include "common/graph/graph_build.h"
 #include "common/graph/graph_file.h"
+#include "common/synthesis/search_parameters.h"
+#include "common/synthesis/synthesis.h"
 
 namespace motiongraph::cli {
 
@@ -113,6 +115,11 @@ SuiteRow SweepRunner::RunSuitePath(const std::string& glob, bool mirror,
   row.first_chunk_expansions = result->first_chunk_expansions;
   row.reanchors = result->reanchors;
   row.diverged = result->diverged;
+  // The outcome `synth` would report (default follow tolerance).
+  row.m.follow_tolerance_m = FollowToleranceFor(
+      *path, search_parameters::kFollowTolerance.default_value,
+      search.min_turn_radius_m);
+  row.m.outcome = PathOutcome(*result, row.m, row.m.follow_tolerance_m);
   return row;
 }
 

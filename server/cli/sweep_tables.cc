@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "common/synthesis/outcome.h"
 
 namespace motiongraph::cli {
 namespace {
@@ -133,7 +134,8 @@ std::string SuiteCsvHeader() {
          "rms_drawn_m,cross_track_rms_m,cross_track_max_m,path_miss_max_m,"
          "halted,overshoot,"
          "diverged,reanchors,guard_fired,motion_s,cpu_s,cpu_per_motion_s,"
-         "first_chunk_cpu_s,first_chunk_expansions,expansions,failed\n";
+         "first_chunk_cpu_s,first_chunk_expansions,expansions,failed,"
+         "follow_tolerance_m,followed\n";
 }
 
 std::string SuiteCsv(const SuiteRow& r) {
@@ -141,7 +143,7 @@ std::string SuiteCsv(const SuiteRow& r) {
   return absl::StrFormat(
       "%s,%s,%s,%s,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%d,%d,%d,%d,%.3f,%.4f,"
       "%.6g,"
-      "%.5f,%d,%d,%d\n",
+      "%.5f,%d,%d,%d,%.3f,%d\n",
       CsvField(r.graph), CsvField(r.path), CsvField(r.family),
       CsvField(r.parameters), r.walkable ? 1 : 0, m.rms_deviation_m,
       m.max_deviation_m, r.rms_drawn_m, m.rms_cross_track_m,
@@ -149,7 +151,8 @@ std::string SuiteCsv(const SuiteRow& r) {
       m.overshoot ? 1 : 0, r.diverged ? 1 : 0, r.reanchors,
       m.guard_fired ? 1 : 0, m.duration_s, m.cpu_s, m.cpu_s_per_motion_s,
       m.first_chunk_cpu_s, static_cast<long long>(r.first_chunk_expansions),
-      static_cast<long long>(m.expansions), r.failed ? 1 : 0);
+      static_cast<long long>(m.expansions), r.failed ? 1 : 0,
+      m.follow_tolerance_m, Followed(m.outcome) ? 1 : 0);
 }
 
 std::string SuiteMarkdown(const std::string& title,
@@ -162,7 +165,8 @@ std::string SuiteMarkdown(const std::string& title,
       "|\n|---|:-:|---:|---:|---:|---:|:-:|:-:|---:|---:|\n");
   double walkable_sum = 0, walkable_worst = 0, max_dev = 0, cpu = 0, motion = 0,
          first = 0;
-  int walkable = 0, over = 0, not_ended = 0, guards = 0, failed = 0;
+  int walkable = 0, over = 0, not_ended = 0, guards = 0, failed = 0,
+      walkable_not_followed = 0;
   for (const SuiteRow& r : rows) {
     if (r.failed) {
       absl::StrAppend(&out, "| ", r.path, " | ", r.walkable ? "yes" : "no",
@@ -188,6 +192,7 @@ std::string SuiteMarkdown(const std::string& title,
       walkable_sum += m.rms_deviation_m;
       walkable_worst = std::max(walkable_worst, m.rms_deviation_m);
       if (m.rms_deviation_m > 0.10) ++over;
+      if (!Followed(m.outcome)) ++walkable_not_followed;
     }
     max_dev = std::max(max_dev, m.max_deviation_m);
     not_ended += m.halted ? 0 : 1;
@@ -198,13 +203,14 @@ std::string SuiteMarkdown(const std::string& title,
   }
   absl::StrAppendFormat(
       &out,
-      "\nWalkable paths (%d): mean RMS %.2f cm, worst %.2f cm, %d over 10 cm. "
+      "\nWalkable paths (%d): mean RMS %.2f cm, worst %.2f cm, %d over 10 cm, "
+      "%d not followed (outcome). "
       "Largest deviation on any path %.2f m. Did not reach the end: %d; guard "
       "fired: %d; failed: %d. Search CPU %.1f ms per second of motion over "
       "the suite; largest first chunk %.1f ms.\n\n",
       walkable, walkable > 0 ? 100 * walkable_sum / walkable : 0.0,
-      100 * walkable_worst, over, max_dev, not_ended, guards, failed,
-      motion > 0 ? 1000 * cpu / motion : 0.0, 1000 * first);
+      100 * walkable_worst, over, walkable_not_followed, max_dev, not_ended,
+      guards, failed, motion > 0 ? 1000 * cpu / motion : 0.0, 1000 * first);
   return out;
 }
 

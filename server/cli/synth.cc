@@ -47,8 +47,9 @@ std::string OutcomeLine(const SynthesisMetrics& m) {
                           "; the path %.2f m from the walk traced in order",
                           m.max_path_miss_m);
     absl::StrAppendFormat(&line,
-                          "; follow tolerance %.2f m (at most a quarter of "
-                          "the drawing's size)",
+                          "; follow tolerance %.2f m (at most a third of the "
+                          "drawing's size, at least what its walkable "
+                          "version may leave out)",
                           m.follow_tolerance_m);
     if (m.diverged) {
       line += "; the search stopped a walk that stayed off the path";

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <functional>
+#include <numbers>
 #include <random>
 
 #include "common/io/bvh_reader.h"
@@ -115,6 +116,50 @@ INSTANTIATE_TEST_SUITE_P(
                                                            : "Kovar") +
              (std::get<1>(param_info.param) ? "WithLowerBound" : "");
     });
+
+// Exact where a walk halts in the first horizon, whose objective charges a
+// halting walk its mean per frame (the random paths above are too long for
+// it to ever apply): short lines in random directions on the same graphs.
+TEST(PathSearchTest, EqualsExhaustiveSearchWhereTheFirstHorizonHalts) {
+  int compared = 0, halted_first = 0;
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> angle(0.0, 2 * std::numbers::pi);
+  std::uniform_real_distribution<double> length(0.5, 1.2);
+  for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+    auto built = SyntheticGraph(seed);
+    if (!built.ok() || built->graph.edges().empty()) continue;
+    const EdgeTracks tracks = EdgeTracks::Build(built->graph);
+    for (int trial = 0; trial < 3; ++trial) {
+      const double a = angle(rng), l = length(rng);
+      ASSERT_OK_AND_ASSIGN(Path path,
+                           Path::FromPolyline(
+                               std::vector<glm::dvec2>{
+                                   {0, 0}, {l * std::sin(a), l * std::cos(a)}},
+                               0.01));
+      SearchOptions o;
+      o.horizon_s = 1.2;
+      o.first_horizon_s = 1.2;
+      o.max_motion_s = 8;
+      ASSERT_OK_AND_ASSIGN(SearchResult bb,
+                           SearchPath(built->graph, tracks, path, o));
+      o.exhaustive = true;
+      ASSERT_OK_AND_ASSIGN(SearchResult ex,
+                           SearchPath(built->graph, tracks, path, o));
+      EXPECT_TRUE(SameEdges(bb.walk, ex.walk)) << "seed " << seed;
+      EXPECT_DOUBLE_EQ(bb.total_error_m2, ex.total_error_m2);
+      // Halted within the first step's horizon (its levels count as
+      // horizons, so frames tell).
+      halted_first +=
+          ex.halted &&
+          ex.num_frames <=
+              std::lround(o.first_horizon_s * built->graph.frame_rate_hz());
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 10);
+  EXPECT_GE(halted_first, 5) << "the first horizon's halting objective must "
+                                "be exercised";
+}
 
 // The lower bound prunes (fewer expansions over the random cases) and never
 // changes the walk found. It must prune more than half: the bound from the

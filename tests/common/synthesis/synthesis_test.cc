@@ -182,20 +182,23 @@ TEST(SynthesizePathTest, OutcomesSayWhyAWalkDidNotFollow) {
                 absl::StatusCode::kInvalidArgument, "follow_tolerance_m 0 m");
 }
 
-// Small drawings are held to a quarter of their size: a 0.3 m circle (0.85 m
-// across its bounding box) to 0.21 m, not the 1 m that let a 1.7 m loop
-// "follow" it; a 1.41 m circle (3.99 m) nearly the 1 m, a 2 m one all of it.
-TEST(PathOutcomeTest, ASmallDrawingIsHeldToAQuarterOfItsSize) {
+// Small drawings are held to a third of their size, not below what their
+// walkable version may leave out (1.5 turning radii): a 0.3 m circle to
+// 0.75 m, not the 1 m that let a 1.7 m loop "follow" it; a 2.4 m line to
+// 0.8 m; a 1.41 m circle (3.99 m across) keeps the 1 m; a tighter request
+// stays.
+TEST(PathOutcomeTest, ASmallDrawingIsHeldToAThirdOfItsSize) {
   const auto circle = [](double r) {
     return *Path::FromPolyline(CirclePath(r), 0.01);
   };
-  EXPECT_NEAR(FollowToleranceFor(circle(0.3), 1.0), 0.25 * 0.6 * std::sqrt(2.0),
-              0.01);
-  EXPECT_NEAR(FollowToleranceFor(circle(1.41), 1.0), 0.997, 0.001);
-  EXPECT_DOUBLE_EQ(FollowToleranceFor(circle(2.0), 1.0), 1.0);
-  EXPECT_DOUBLE_EQ(FollowToleranceFor(circle(0.3), 0.1), 0.1);
-  const Path line = *Path::FromPolyline(LinePath(2.0), 0.01);
-  EXPECT_NEAR(FollowToleranceFor(line, 1.0), 0.5, 1e-9);
+  EXPECT_DOUBLE_EQ(FollowToleranceFor(circle(0.3), 1.0, 0.5), 0.75);
+  EXPECT_DOUBLE_EQ(FollowToleranceFor(circle(1.41), 1.0, 0.5), 1.0);
+  EXPECT_DOUBLE_EQ(FollowToleranceFor(circle(0.3), 0.1, 0.5), 0.1);
+  const Path line = *Path::FromPolyline(LinePath(2.4), 0.01);
+  EXPECT_NEAR(FollowToleranceFor(line, 1.0, 0.5), 0.8, 1e-9);
+  // A tighter walking radius lowers the floor.
+  EXPECT_NEAR(FollowToleranceFor(circle(0.3), 1.0, 0.1),
+              0.6 * std::sqrt(2.0) / 3, 0.01);
 }
 
 TEST(PathOutcomeTest, ChecksInTheDocumentedOrder) {
