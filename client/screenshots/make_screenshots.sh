@@ -38,7 +38,7 @@ shot contacts --server "$address" --path "$here/s_curve.json" --frames 430 --wai
 shot panels --server "$address" --preset figure-eight --frames 600 --wait-summary \
   --follow --camera-distance 14 --camera-pitch 0.7 --camera-yaw 0.9
 # Drive mode: W, then A (left), then Shift+A (run left), the arrow and the trail on the floor;
-# captured at 7.33 s of motion (--frames counts a drive's frames in motion time).
+# captured at 7.33 s of motion or just after (--frames counts a drive's frames in motion time).
 shot drive --server "$address" --drive "w:3,a:3,shift+a:3" --frames 440 --camera-distance 16 \
   --camera-pitch 0.9
 # No server: the error is drawn and the client keeps working.
