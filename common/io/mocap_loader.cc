@@ -347,6 +347,7 @@ absl::StatusOr<MocapCollection> LoadMocap(std::span<const std::string> paths,
     literal |= !options.clip_glob.empty() && Stem(f) == options.clip_glob;
   if (!options.clip_glob.empty() && !literal)
     MG_RETURN_IF_ERROR(CheckGlob(options.clip_glob));
+  absl::StatusCode first_skipped = absl::StatusCode::kInvalidArgument;
   std::vector<std::string> motion_names;
   for (const std::string& f : files) {
     const std::string ext = LowerExtension(f);
@@ -371,15 +372,18 @@ absl::StatusOr<MocapCollection> LoadMocap(std::span<const std::string> paths,
                        " (--skip-unreadable reads the other files without "
                        "the ones that cannot be read)"));
     }
+    if (loader.out().skipped.empty()) first_skipped = named.code();
     loader.out().skipped.push_back(std::string(named.message()));
     loader.out().warnings.push_back(
         absl::StrCat("skipped, cannot be read: ", named.message()));
   }
   MocapCollection& out = loader.out();
   if (out.clips.empty() && !out.skipped.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "none of the ", out.skipped.size(),
-        " motion files could be read; the first: ", out.skipped[0]));
+    // With the first file's code: a missing skeleton stays NotFound.
+    return absl::Status(first_skipped,
+                        absl::StrCat("none of the ", out.skipped.size(),
+                                     " motion files could be read; the first: ",
+                                     out.skipped[0]));
   }
   if (!options.clip_glob.empty() && out.clips.empty()) {
     return absl::NotFoundError(
