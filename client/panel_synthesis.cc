@@ -16,7 +16,8 @@ constexpr Action kPresetActions[kNumPathPresets] = {
     Action::kPresetCircle, Action::kPresetLine,   Action::kPresetFigureEight,
     Action::kPresetZigzag, Action::kPresetSpiral, Action::kPresetHexagon};
 
-void StreamStatusLine(const AppState& state) {
+// The stream's state in one line (StreamStatusLine wraps it).
+void StreamStatusText(const AppState& state) {
   const StreamAssembler& stream = state.synthesis.stream;
   const bool drive = state.drive.stream_id != 0 &&
                      state.drive.stream_id == state.synthesis.stream_id;
@@ -42,11 +43,16 @@ void StreamStatusLine(const AppState& state) {
     case StreamPhase::kFailed:
       break;
   }
-  ImGui::PushTextWrapPos(0.0f);
   ImGui::TextColored(
       stream.phase() == StreamPhase::kFailed ? kColorError : kColorWarn,
       "%s %s: %s", what, StreamPhaseName(stream.phase()),
       std::string(stream.status().message()).c_str());
+}
+
+void StreamStatusLine(const AppState& state) {
+  // Wrapped at the sidebar's edge ("... 1617 frames (53.9 s)" was cut).
+  ImGui::PushTextWrapPos(0.0f);
+  StreamStatusText(state);
   ImGui::PopTextWrapPos();
 }
 
@@ -232,7 +238,12 @@ void DrawSynthesisPanel(AppState& state) {
              state.drive.stream_id != s.stream_id) {
     // (A drive that ended has no search progress: its line below says how
     // it ended.)
-    const double progress = s.stream.progress();
+    // A walk that reached the end halts within the halt radius of it, short
+    // of the path's length: complete is 100% (it showed 99%).
+    const bool reached = s.stream.phase() == StreamPhase::kComplete &&
+                         s.stream.summary() &&
+                         OutcomeFollowed(*s.stream.summary());
+    const double progress = reached ? 1.0 : s.stream.progress();
     const std::string overlay =
         s.random_walk
             ? absl::StrFormat("%.0f%%  %d frames", 100.0 * progress,
