@@ -225,7 +225,8 @@ void RegisterSynth(CLI::App& app, Runner& run) {
       "synth",
       "Synthesise motion following a path. Exit code: 0 the walk followed the "
       "path to its end, 3 it could not follow (strayed beyond "
-      "--follow-tolerance, or left a point of the path farther than that), 4 "
+      "--follow-tolerance, or the path traced in order got farther than that "
+      "from the walk), 4 "
       "it stopped at the motion cap, 5 it circled the "
       "end without reaching it, 1 an error (a missing or unreadable file), 2 "
       "invalid input (a bad command line, an option out of range, a file whose "
