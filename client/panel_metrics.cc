@@ -194,8 +194,12 @@ void DrawMetricsPanel(AppState& state, const UiLayout& layout) {
   ImGui::SetNextWindowPos(
       ImVec2(layout.view_max.x - margin, layout.view_min.y + margin),
       ImGuiCond_Always, ImVec2(1.0f, 0.0f));
+  // No taller than the 3D view (it covered the timeline in a 1024x600
+  // window); the rest scrolls.
+  const float max_height =
+      std::max(100.0f, layout.view_max.y - layout.view_min.y - 2 * margin);
   ImGui::SetNextWindowSizeConstraints(ImVec2(width, 0.0f),
-                                      ImVec2(width, FLT_MAX));
+                                      ImVec2(width, max_height));
   ImGui::SetNextWindowBgAlpha(0.88f);
   constexpr ImGuiWindowFlags kFlags =
       ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
