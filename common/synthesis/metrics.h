@@ -194,12 +194,13 @@ SynthesisMetrics ComputeMetrics(const MotionGraph& graph,
 
 // How far `path`, up to `end_m` before its end, gets from the root's track
 // when both are traced in order, metres: the smallest e such that every
-// sample of the path can be given a frame of `motion`, the frames never
-// going back in time, each root within e of its sample (a one-sided discrete
-// Fréchet distance). Nearest-point distance alone called a walk that skipped
-// half of a drawing that doubles back on itself "followed": every drawn
-// point was near some part of it. The path is sampled every 5 cm (coarser
-// beyond 2,000 samples: every 10 cm on a 200 m path); time samples × frames.
+// sample of the path can be given a step of the root's track (the segment
+// between two consecutive frames of `motion`), the steps never going back in
+// time, each within e of its sample (a one-sided discrete Fréchet distance).
+// Nearest-point distance alone called a walk that skipped half of a drawing
+// that doubles back on itself "followed": every drawn point was near some
+// part of it. The path is sampled every 5 cm (coarser beyond 2,000 samples:
+// every 10 cm on a 200 m path); time samples × frames.
 double MaxPathMissM(const Clip& motion, const Path& path, double end_m);
 
 // Distance from p to the nearest point of the path's polyline (metres).
