@@ -165,12 +165,8 @@ double MaxPathMissM(const Clip& motion, const Path& path, double end_m) {
     const glm::dvec2 q = path.At(end ? last : arc);
     double running = std::numeric_limits<double>::infinity();
     for (int j = 0; j < steps; ++j) {
-      const glm::dvec2 a = track[j], ab = track[j + 1] - a;
-      const double len2 = glm::dot(ab, ab);
-      const double u =
-          len2 > 0 ? std::clamp(glm::dot(q - a, ab) / len2, 0.0, 1.0) : 0.0;
-      const glm::dvec2 d = a + u * ab - q;
-      running = std::min(running, std::max(best[j], glm::dot(d, d)));
+      const double d = SegmentDistance(q, track[j], track[j + 1]);
+      running = std::min(running, std::max(best[j], d * d));
       best[j] = running;
     }
     if (end) break;

@@ -23,10 +23,10 @@
 // 2.86 radii away, and a spike drawn out and back would shrink from its tip
 // to nothing); what is left too tight then stays so (report.walkable false).
 // Before the smoothing, a spike drawn out and back (the heading reversing by
-// more than 164.5° within a radius, on straight legs) is given a keyhole: a veer
-// to one side, a loop of the radius through the tip and back onto the return
-// leg, as a walker turns round; a walk that reversed on the bare spike strayed
-// 1.26 m from it. The end points never move.
+// more than 164.5° within a radius, on straight legs) is given a keyhole: a
+// veer to one side, a loop of the radius through the tip and back onto the
+// return leg, as a walker turns round; a walk that reversed on the bare spike
+// strayed 1.26 m from it. The end points never move.
 #ifndef MOTIONGRAPH_COMMON_SYNTHESIS_PATH_CONDITION_H_
 #define MOTIONGRAPH_COMMON_SYNTHESIS_PATH_CONDITION_H_
 
