@@ -129,11 +129,13 @@ void SteerHandler::ReadLoop(SteerInbox& inbox) {
   inbox.ReaderDone();
 }
 
-void SteerHandler::FinishReader(SteerInbox& inbox,
+bool SteerHandler::FinishReader(SteerInbox& inbox,
                                 std::chrono::milliseconds grace) {
-  if (!reader_.joinable()) return;
-  if (!inbox.WaitReaderDone(grace)) context_->TryCancel();
+  if (!reader_.joinable()) return false;
+  const bool cancel = !inbox.WaitReaderDone(grace);
+  if (cancel) context_->TryCancel();
   reader_.join();
+  return cancel;
 }
 
 grpc::Status SteerHandler::Refuse(SteerInbox& inbox, grpc::Status status) {
@@ -278,7 +280,18 @@ grpc::Status SteerHandler::Run() {
   const bool closing =
       out.finished && (out.status.ok() || out.status.error_code() ==
                                               grpc::StatusCode::UNAVAILABLE);
-  FinishReader(*inbox, closing ? kCloseGrace : std::chrono::milliseconds(100));
+  if (!closing) {
+    FinishReader(*inbox, std::chrono::milliseconds(100));
+    return out.status;
+  }
+  if (FinishReader(*inbox, kCloseGrace)) {
+    // The call is cancelled, so the client sees CANCELLED: say so here too
+    // (the log and the server's counters said OK).
+    return GrpcError(absl::StatusCode::kCancelled,
+                     "the client kept its side of the stream open 2 s past "
+                     "the summary (it closes it, WritesDone, once the "
+                     "summary is in)");
+  }
   return out.status;
 }
 

@@ -87,8 +87,9 @@ class SteerHandler {
  private:
   void ReadLoop(SteerInbox& inbox);
   // Lets the reader finish (the client closes its side) for up to `grace`,
-  // then cancels the call so its Read returns, and joins it.
-  void FinishReader(SteerInbox& inbox, std::chrono::milliseconds grace);
+  // then cancels the call so its Read returns, and joins it. True if it had
+  // to cancel (the client did not close its side in time).
+  bool FinishReader(SteerInbox& inbox, std::chrono::milliseconds grace);
   grpc::Status Refuse(SteerInbox& inbox, grpc::Status status);
 
   const ServiceEnv& env_;

@@ -310,6 +310,26 @@ TEST_F(SteerTest, LimitsEndOrRefuseSessions) {
   EXPECT_THAT(flooded.status.error_message(),
               ::testing::HasSubstr("--max-steer-input-hz"));
   ASSERT_GE(WaitForNoActiveStreams(*stub_, std::chrono::seconds(3)), 0);
+
+  // A client that keeps its side open past the summary is cancelled after
+  // 2 s, and the server counts it as cancelled (it counted OK).
+  SteerScript open;
+  open.start = SteerStartFor(kGraph);
+  open.end_s = 0.2;
+  open.close_after_summary = false;
+  const SteerResult lingered = RunSteer(*stub_, open);
+  ASSERT_TRUE(lingered.summary.has_value());
+  EXPECT_EQ(lingered.summary->steer().end_reason(),
+            v1::SteerSummary::END_REASON_CLIENT);
+  EXPECT_EQ(lingered.status.error_code(), grpc::StatusCode::CANCELLED);
+  ASSERT_GE(WaitForNoActiveStreams(*stub_, std::chrono::seconds(3)), 0);
+  int cancelled = 0;
+  const v1::GetServerStatsResponse stats = Stats(*stub_);
+  for (const v1::MethodCount& c : stats.counts()) {
+    if (c.method() == "Steer" && c.code() == "CANCELLED")
+      cancelled += c.count();
+  }
+  EXPECT_EQ(cancelled, 1);
 }
 
 TEST_F(SteerTest, BadMessagesAreInvalidArgumentNamingTheField) {
