@@ -43,11 +43,6 @@ absl::StatusOr<std::vector<glm::dvec2>> CheckPathPoints(
     return InvalidArgumentError(
         "path is empty: give at least 2 distinct floor points (x_m, z_m)");
   }
-  if (n > limits.max_path_points) {
-    return InvalidArgumentError(
-        StrCat("path has ", n, " points; this server accepts at most ",
-               limits.max_path_points, " (--max-path-points)"));
-  }
   std::vector<glm::dvec2> points;
   points.reserve(n);
   double length = 0;
@@ -73,6 +68,13 @@ absl::StatusOr<std::vector<glm::dvec2>> CheckPathPoints(
         absl::StrFormat("path is %.6g m long; this server accepts at most "
                         "%.6g m (--max-path-length-m)",
                         length, limits.max_path_length_m));
+  }
+  // After the length: a path too long is usually also too many points, and
+  // its length is what the user can change (a 100 m circle is 12,566 points).
+  if (n > limits.max_path_points) {
+    return InvalidArgumentError(
+        StrCat("path has ", n, " points; this server accepts at most ",
+               limits.max_path_points, " (--max-path-points)"));
   }
   return points;
 }

@@ -122,6 +122,11 @@ TEST_F(RequestValidationTest, RejectsMalformedPaths) {
   EXPECT_STATUS(PlanSynthesis(r, *graph_, limits_),
                 StatusCode::kInvalidArgument,
                 "path has 51 points; this server accepts at most 50");
+  // Both too long and too many points: the length is named.
+  for (int i = 0; i < 49; ++i) r.add_path()->set_z_m(15 + 1.0 * i);
+  EXPECT_STATUS(PlanSynthesis(r, *graph_, limits_),
+                StatusCode::kInvalidArgument,
+                "path is 63 m long; this server accepts at most 40 m");
 }
 
 TEST_F(RequestValidationTest, RejectsOptionsOutOfRange) {
