@@ -126,12 +126,19 @@ int RunInspect(const InspectArgs& args) {
   if (args.json) {
     std::printf("], \"groups\": [");
     for (std::size_t g = 0; g < m.groups.size(); ++g) {
+      const MocapGroup& group = m.groups[g];
+      // Height and floor are measured from clips: null without any.
+      const std::string height = group.clips.empty()
+                                     ? "null"
+                                     : absl::StrFormat("%.4f", group.stature_m);
+      const std::string floor =
+          group.clips.empty() ? "null" : absl::StrFormat("%.4f", group.floor_m);
       std::printf(
           "%s{\"name\": %s, \"skeletons\": %zu, \"clips\": %zu, "
-          "\"height_m\": %.4f, \"floor_m\": %.4f}",
-          g ? ", " : "", JsonString(m.groups[g].skeletons.name).c_str(),
-          m.groups[g].skeletons.members.size(), m.groups[g].clips.size(),
-          m.groups[g].stature_m, m.groups[g].floor_m);
+          "\"height_m\": %s, \"floor_m\": %s}",
+          g ? ", " : "", JsonString(group.skeletons.name).c_str(),
+          group.skeletons.members.size(), group.clips.size(), height.c_str(),
+          floor.c_str());
     }
     std::printf("], \"warnings\": [");
     for (std::size_t w = 0; w < m.warnings.size(); ++w)
@@ -140,6 +147,14 @@ int RunInspect(const InspectArgs& args) {
   } else {
     std::printf("\n");
     for (const MocapGroup& g : m.groups) {
+      if (g.clips.empty()) {
+        // No motion to measure a height or floor from (say so, not 0 m).
+        std::printf(
+            "skeleton group '%s': %zu skeleton file(s), no clips (no motion "
+            "file of it was read)\n",
+            g.skeletons.name.c_str(), g.skeletons.members.size());
+        continue;
+      }
       std::printf(
           "skeleton group '%s': %zu skeleton file(s), %zu clip(s), "
           "%.2f m tall, feet at %.3f m\n",

@@ -270,6 +270,21 @@ class CliTest(unittest.TestCase):
         r = run("import", data_dir, "--skip-unreadable")
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("--skip-unreadable --out", r.stdout)
+        # A second skeleton whose only take cannot be read: inspect lists it
+        # without clips, not as a figure 0 m tall.
+        other = os.path.join(data_dir, "other")
+        os.makedirs(other)
+        shutil.copy(os.path.join(DATA, "14", "14.asf"), other)
+        with open(os.path.join(other, "14_21.amc"), "w") as f:
+            f.write(text[:text.index("upperback", len(text) // 2) + 14])
+        r = run("inspect", data_dir, "--skip-unreadable")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("skeleton group '14': 1 skeleton file(s), no clips", r.stdout)
+        self.assertIn("skeleton group '16': 1 skeleton file(s), 2 clip(s)", r.stdout)
+        r = run("inspect", data_dir, "--skip-unreadable", "--json")
+        groups = {g["name"]: g for g in json.loads(r.stdout)["groups"]}
+        self.assertIsNone(groups["14"]["height_m"])
+        self.assertGreater(groups["16"]["height_m"], 1.5)
 
     def test_sweep_writes_the_circle_radius_table(self):
         out_dir = os.path.join(WORK, "sweep")
