@@ -43,6 +43,9 @@ struct Notice {
   NoticeLevel level = NoticeLevel::kInfo;
   std::string text;
   double time_s = 0.0;  // When it was posted.
+  // Its overlay's height when last drawn (pixels; 0 before), to place it
+  // before it is drawn again.
+  float height_px = 0.0f;
 };
 
 enum class FileDialogMode { kNone, kOpenPath, kSavePath, kExportMotion };
@@ -138,6 +141,10 @@ struct AppState {
     bool show_ui = true;
     bool show_help = false;
     bool show_metrics = true;
+    // Where the Metrics overlay was drawn this frame (window coordinates;
+    // bottom 0 when hidden), so notices below it can move out of its way.
+    float metrics_panel_left_x = 0.0f;
+    float metrics_panel_bottom_y = 0.0f;
     bool show_path = true;
     bool show_trail = true;
     bool show_shadows = true;

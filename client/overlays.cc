@@ -124,6 +124,13 @@ void ShaderErrorWindow(AppState& state, const UiLayout& layout) {
   ImGui::PopStyleColor(2);
 }
 
+// The hint line at the view's bottom left is drawn (an empty path, or
+// connecting).
+bool HintShown(const AppState& state) {
+  return state.path.editor.display_points().empty() ||
+         state.connection.status == ConnectionStatus::kConnecting;
+}
+
 void Notices(AppState& state, const UiLayout& layout) {
   while (!state.notices.empty() &&
          state.now_s - state.notices.front().time_s >
@@ -131,7 +138,11 @@ void Notices(AppState& state, const UiLayout& layout) {
     state.notices.pop_front();
   }
   const float scale = state.render.ui_scale;
-  float y = layout.view_max.y - 12.0f * scale;
+  // Above the hint's box when it is drawn (a wide notice covered it).
+  float y = HintShown(state)
+                ? layout.view_max.y - 3.0f * ImGui::GetTextLineHeight() -
+                      12.0f * scale
+                : layout.view_max.y - 12.0f * scale;
   int index = 0;
   for (auto it = state.notices.rbegin(); it != state.notices.rend();
        ++it, ++index) {
@@ -142,29 +153,40 @@ void Notices(AppState& state, const UiLayout& layout) {
     const ImVec4 color = it->level == NoticeLevel::kError     ? kColorError
                          : it->level == NoticeLevel::kWarning ? kColorWarn
                                                               : kColorOk;
-    ImGui::SetNextWindowPos(ImVec2(layout.view_max.x - 12.0f * scale, y),
-                            ImGuiCond_Always, ImVec2(1.0f, 1.0f));
+    // In a short window the Metrics overlay reaches down to here: the notice
+    // goes left of it rather than over it.
+    float right = layout.view_max.x - 12.0f * scale;
+    if (state.view.metrics_panel_bottom_y > 0.0f &&
+        y - it->height_px < state.view.metrics_panel_bottom_y + 6.0f * scale) {
+      right = state.view.metrics_panel_left_x - 6.0f * scale;
+    }
+    ImGui::SetNextWindowPos(ImVec2(right, y), ImGuiCond_Always,
+                            ImVec2(1.0f, 1.0f));
     ImGui::SetNextWindowBgAlpha(0.9f * alpha);
     ImGui::PushStyleVar(ImGuiStyleVar_Alpha, alpha);
     const std::string name = absl::StrFormat("##notice%d", index);
     ImGui::Begin(name.c_str(), nullptr, kOverlayFlags);
-    ImGui::PushTextWrapPos(ImGui::GetFontSize() * 30.0f);
+    // Wrapped to what the view leaves left of `right` (it reached over the
+    // sidebar in a narrow window), within 8-30 characters' width.
+    ImGui::PushTextWrapPos(std::clamp(right - layout.view_min.x - 36.0f * scale,
+                                      ImGui::GetFontSize() * 8.0f,
+                                      ImGui::GetFontSize() * 30.0f));
     ImGui::TextColored(color, "%s",
                        it->level == NoticeLevel::kInfo ? "o" : "!");
     ImGui::SameLine();
     ImGui::TextUnformatted(it->text.c_str());
     ImGui::PopTextWrapPos();
-    y -= ImGui::GetWindowHeight() + 6.0f * scale;
+    it->height_px = ImGui::GetWindowHeight();
+    y -= it->height_px + 6.0f * scale;
     ImGui::End();
     ImGui::PopStyleVar();
   }
 }
 
 void Hint(const AppState& state, const UiLayout& layout) {
-  const bool empty_path = state.path.editor.display_points().empty();
+  if (!HintShown(state)) return;
   const bool connecting =
       state.connection.status == ConnectionStatus::kConnecting;
-  if (!empty_path && !connecting) return;
   ImDrawList* draw = ImGui::GetBackgroundDrawList();
   const std::string text =
       connecting ? absl::StrFormat("Connecting to %s ...",

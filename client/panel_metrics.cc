@@ -187,6 +187,7 @@ void MetricRow(const char* name, const std::string& value,
 }
 
 void DrawMetricsPanel(AppState& state, const UiLayout& layout) {
+  state.view.metrics_panel_bottom_y = 0.0f;
   if (!state.view.show_metrics) return;
   const StreamAssembler& stream = state.synthesis.stream;
   const float margin = layout.margin;
@@ -205,7 +206,11 @@ void DrawMetricsPanel(AppState& state, const UiLayout& layout) {
       ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
       ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
       ImGuiWindowFlags_AlwaysAutoResize;
-  if (!ImGui::Begin("Metrics", &state.view.show_metrics, kFlags)) {
+  const bool open = ImGui::Begin("Metrics", &state.view.show_metrics, kFlags);
+  state.view.metrics_panel_left_x = ImGui::GetWindowPos().x;
+  state.view.metrics_panel_bottom_y =
+      ImGui::GetWindowPos().y + ImGui::GetWindowHeight();
+  if (!open) {
     ImGui::End();
     return;
   }
