@@ -93,7 +93,8 @@ struct SynthesisMetrics {
   double max_path_miss_m = 0;
   // The follow tolerance the outcome was judged with (path synthesis;
   // FollowToleranceFor: the request's, or a third of a small drawing's size
-  // but no less than its walkable version may leave out), metres.
+  // but no less than its walkable version may leave out, nor more than half
+  // its size), metres.
   double follow_tolerance_m = 0;
   int transitions_used = 0;
   int transition_frames = 0;

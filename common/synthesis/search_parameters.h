@@ -148,6 +148,11 @@ inline constexpr NumericParameter kFollowTolerance{
 // suite: 0.87 m against 0.84 m; a 1.5 m spike on its keyhole).
 inline constexpr double kFollowToleranceShareOfSize = 1.0 / 3.0;
 
+// ... and that floor is at most half the drawing's size: a 0.2 m circle
+// (0.57 m across) was "followed" by a 9 cm stub of walk, every drawn point
+// within the 0.75 m floor of it.
+inline constexpr double kFollowToleranceFloorShareOfSize = 0.5;
+
 }  // namespace search_parameters
 }  // namespace motiongraph
 

@@ -140,10 +140,11 @@ double FollowToleranceFor(const Path& drawn, double tolerance_m,
     lo = glm::min(lo, p);
     hi = glm::max(hi, p);
   }
-  const double share =
-      search_parameters::kFollowToleranceShareOfSize * glm::length(hi - lo);
+  const double size_m = glm::length(hi - lo);
+  const double share = search_parameters::kFollowToleranceShareOfSize * size_m;
   const double walkable =
-      kWalkableMaxMissRadii * std::max(0.0, walkable_radius_m);
+      std::min(kWalkableMaxMissRadii * std::max(0.0, walkable_radius_m),
+               search_parameters::kFollowToleranceFloorShareOfSize * size_m);
   return std::min(tolerance_m, std::max(share, walkable));
 }
 

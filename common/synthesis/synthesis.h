@@ -158,7 +158,8 @@ absl::StatusOr<SynthesisResult> SynthesizeRandomWalk(
 // The follow tolerance a drawn path is held to: `tolerance_m`, or a third of
 // the drawing's size (its bounding box's diagonal) when that is smaller, but
 // not below what its walkable version (turning radius `walkable_radius_m`)
-// may leave out (search_parameters::kFollowToleranceShareOfSize).
+// may leave out unless that is over half its size
+// (search_parameters::kFollowToleranceShareOfSize, ...FloorShareOfSize).
 double FollowToleranceFor(const Path& drawn, double tolerance_m,
                           double walkable_radius_m);
 

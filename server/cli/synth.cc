@@ -49,7 +49,7 @@ std::string OutcomeLine(const SynthesisMetrics& m) {
     absl::StrAppendFormat(&line,
                           "; follow tolerance %.2f m (at most a third of the "
                           "drawing's size, at least what its walkable "
-                          "version may leave out)",
+                          "version may leave out, or half its size if less)",
                           m.follow_tolerance_m);
     if (m.diverged) {
       line += "; the search stopped a walk that stayed off the path";

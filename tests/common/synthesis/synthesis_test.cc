@@ -183,15 +183,19 @@ TEST(SynthesizePathTest, OutcomesSayWhyAWalkDidNotFollow) {
 }
 
 // Small drawings are held to a third of their size, not below what their
-// walkable version may leave out (1.5 turning radii): a 0.3 m circle to
-// 0.75 m, not the 1 m that let a 1.7 m loop "follow" it; a 2.4 m line to
+// walkable version may leave out (1.5 turning radii): a 0.6 m circle to
+// 0.75 m, not the 1 m that let a loop far off "follow" it; a 2.4 m line to
 // 0.8 m; a 1.41 m circle (3.99 m across) keeps the 1 m; a tighter request
 // stays.
 TEST(PathOutcomeTest, ASmallDrawingIsHeldToAThirdOfItsSize) {
   const auto circle = [](double r) {
     return *Path::FromPolyline(CirclePath(r), 0.01);
   };
-  EXPECT_DOUBLE_EQ(FollowToleranceFor(circle(0.3), 1.0, 0.5), 0.75);
+  EXPECT_DOUBLE_EQ(FollowToleranceFor(circle(0.6), 1.0, 0.5), 0.75);
+  // ... but never more than half its size: a 0.2 m circle (0.57 m across)
+  // was "followed" by a 9 cm stub of walk.
+  EXPECT_NEAR(FollowToleranceFor(circle(0.2), 1.0, 0.5),
+              0.4 * std::sqrt(2.0) / 2, 0.01);
   EXPECT_DOUBLE_EQ(FollowToleranceFor(circle(1.41), 1.0, 0.5), 1.0);
   EXPECT_DOUBLE_EQ(FollowToleranceFor(circle(0.3), 0.1, 0.5), 0.1);
   const Path line = *Path::FromPolyline(LinePath(2.4), 0.01);
