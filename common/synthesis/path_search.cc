@@ -74,13 +74,14 @@ absl::Status ValidateOptions(const SearchOptions& o) {
   return absl::OkStatus();
 }
 
-// The graph's labels for a message: quoted, the unlabelled clips' empty label
-// as "(unlabelled)".
+// The graph's labels for a message: quoted, the empty label of clips that
+// have none (ones the labels file or the automatic labelling left out) as
+// "(unlabelled clips)".
 std::string LabelList(const MotionGraph& g) {
   return absl::StrJoin(
       g.labels(), ", ", [](std::string* out, const std::string& l) {
-        absl::StrAppend(out,
-                        l.empty() ? "(unlabelled)" : absl::StrCat("'", l, "'"));
+        absl::StrAppend(
+            out, l.empty() ? "(unlabelled clips)" : absl::StrCat("'", l, "'"));
       });
 }
 
@@ -90,6 +91,10 @@ absl::StatusOr<std::vector<std::uint8_t>> WantedLabels(
     const MotionGraph& g, const std::vector<std::string>& labels) {
   std::vector<std::uint8_t> ok(g.labels().size(), labels.empty() ? 1 : 0);
   for (const std::string& want : labels) {
+    if (want.empty()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("a label is empty; the graph has: ", LabelList(g)));
+    }
     const auto it = std::find(g.labels().begin(), g.labels().end(), want);
     if (it == g.labels().end()) {
       return absl::InvalidArgumentError(

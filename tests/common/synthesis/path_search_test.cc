@@ -626,6 +626,11 @@ TEST(PathSearchLabelsTest, LabelsKeepTheWalkToThoseClips) {
   EXPECT_STATUS(SearchPath(g, tracks, path, o),
                 absl::StatusCode::kInvalidArgument,
                 "label 'swim' is not in the graph");
+  // An empty name is refused, not taken as the unlabelled clips (`--labels
+  // ""` said "no cycle of motion uses only the labels ").
+  o.labels = {""};
+  EXPECT_STATUS(SearchPath(g, tracks, path, o),
+                absl::StatusCode::kInvalidArgument, "a label is empty");
 }
 
 }  // namespace
