@@ -196,6 +196,22 @@ void AppendLoop(double r, double sign, int n, std::vector<glm::dvec2>& out) {
   out.emplace_back(0.0, 0.0);  // Closed exactly.
 }
 
+// For a CSV line without commas: what separates its fields instead, as a
+// hint ("" if nothing does).
+std::string SeparatorHint(absl::string_view line) {
+  if (absl::StrContains(line, ',')) return "";
+  const absl::string_view trimmed = TrimWhitespace(line);
+  for (const auto& [c, name] : {std::pair<char, const char*>{';', "semicolons"},
+                                {'\t', "tabs"},
+                                {' ', "spaces"}}) {
+    if (absl::StrContains(trimmed, c)) {
+      return absl::StrCat(" (fields are separated by commas; this line has ",
+                          name, ")");
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 absl::StatusOr<PathFile> ParsePathJson(absl::string_view label,
@@ -264,9 +280,9 @@ absl::StatusOr<PathFile> ParsePathCsv(absl::string_view label,
       continue;
     }
     if (fields.size() < 2 || fields.size() > 3) {
-      return scanner.Error(
-          absl::StrCat("expected \"x,z\" or \"x,z,label\", got ", fields.size(),
-                       " field", fields.size() == 1 ? "" : "s"));
+      return scanner.Error(absl::StrCat(
+          "expected \"x,z\" or \"x,z,label\", got ", fields.size(), " field",
+          fields.size() == 1 ? "" : "s", SeparatorHint(scanner.line())));
     }
     if (file.points.size() >=
         static_cast<std::size_t>(std::max(limits.max_points, 0))) {
@@ -331,9 +347,10 @@ absl::StatusOr<PathFile> ReadPathFile(const std::string& path,
                      "', expected .json or .csv"));
   }
   MG_ASSIGN_OR_RETURN(std::string text, ReadFile(path, JsonLimits().max_bytes));
-  const std::string label = BaseName(path);
-  return ext == ".json" ? ParsePathJson(label, text, limits)
-                        : ParsePathCsv(label, text, limits);
+  // Messages name the file as it was given (the base name alone did not say
+  // which folder's nan.csv it was).
+  return ext == ".json" ? ParsePathJson(path, text, limits)
+                        : ParsePathCsv(path, text, limits);
 }
 
 std::string PathToJson(const PathFile& path) {

@@ -99,6 +99,10 @@ TEST(PathIoTest, ReadsFixtureFiles) {
                 "/nonexistent/walk.json");
   EXPECT_STATUS(ReadPathFile("walk.txt"), kBad,
                 "walk.txt: unknown path file extension '.txt'");
+  // A line's error names the file as given, folder and all.
+  const std::string bad = testing::MakeTempDir("path_io") + "/bad.csv";
+  ASSERT_OK(WriteFileAtomically(bad, "0,0\nnan,1\n"));
+  EXPECT_STATUS(ReadPathFile(bad), kBad, bad + ":2: x: expected a finite");
 }
 
 TEST(PathIoTest, RejectsMalformedJsonPaths) {
@@ -165,7 +169,10 @@ TEST(PathIoTest, RejectsMalformedCsvPaths) {
   EXPECT_STATUS(Csv("0,0\n1,2,walk,4\n"), kBad,
                 "p.csv:2: expected \"x,z\" or \"x,z,label\", got 4 fields");
   EXPECT_STATUS(Csv("0\n"), kBad, "p.csv:1: expected \"x,z\"");
-  EXPECT_STATUS(Csv("0 1\n2 3\n"), kBad, "p.csv:1: expected \"x,z\" or");
+  EXPECT_STATUS(Csv("0 1\n2 3\n"), kBad,
+                "p.csv:1: expected \"x,z\" or \"x,z,label\", got 1 field "
+                "(fields are separated by commas; this line has spaces)");
+  EXPECT_STATUS(Csv("0;1\n2;3\n"), kBad, "this line has semicolons)");
   EXPECT_STATUS(Csv("0,0\n,1\n"), kBad, "p.csv:2: x: expected a finite number");
   EXPECT_STATUS(Csv("x,z\n0,0\n"), kBad, "p.csv: path has 1 point");
   EXPECT_STATUS(Csv(""), kBad, "p.csv: path has 0 points");
