@@ -215,6 +215,14 @@ absl::StatusOr<GraphSources> GraphSourcesFromMocap(
       MG_ASSIGN_OR_RETURN(clip, ResampleClip(clip, o.fps));
     }
     takes.push_back(c.take);
+    if (o.fps == 0 && out.db->num_clips() > 0 &&
+        std::fabs(clip.frame_rate_hz - out.db->frame_rate_hz()) > 1e-6) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          clip.source_path, ": at ", clip.frame_rate_hz, " Hz, and ",
+          out.db->clip(0).source_path, " at ", out.db->frame_rate_hz(),
+          " Hz: one graph has one frame rate, and --fps 0 keeps each "
+          "file's; give --fps 30, 60 or 120 to resample them all"));
+    }
     if (mirror)
       mirrored.push_back(MirrorClip(clip, joint_map, clip.name + "_mirror"));
     MG_RETURN_IF_ERROR(out.db->Add(std::move(clip)));

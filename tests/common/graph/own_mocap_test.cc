@@ -61,6 +61,31 @@ TEST(OwnMocapTest, BvhFoldersInAnyUnitMakeOneGraphWithDefaults) {
   EXPECT_NEAR(kept[0], kept[1], 0.02);
 }
 
+// Takes at two frame rates: resampled to --fps, or with --fps 0 (keep the
+// source rate) refused naming both files and the flag (it said "clip '16_16'
+// is at 60 Hz but the database is at 120 Hz: resample first").
+TEST(OwnMocapTest, TakesAtTwoRatesAreResampledOrNamed) {
+  const std::string dir = testing::MakeTempDir("own_rates");
+  ASSERT_EQ(testing::WriteBvhCorpus(dir, "16_15,16_16", 0.01), 2);
+  const std::string slow = dir + "/16_16.bvh";
+  ASSERT_OK_AND_ASSIGN(std::string text, ReadFile(slow));
+  const std::size_t at = text.find("Frame Time:");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, text.find('\n', at) - at, "Frame Time: 0.0166667");
+  testing::WriteText(slow, text);
+  GraphSourceOptions o;
+  o.data_dir = dir;
+  o.fps = 30;
+  ASSERT_OK_AND_ASSIGN(GraphSources src, LoadGraphSources(o));
+  EXPECT_EQ(src.db->frame_rate_hz(), 30);
+  o.fps = 0;
+  const absl::StatusOr<GraphSources> kept = LoadGraphSources(o);
+  ASSERT_FALSE(kept.ok());
+  EXPECT_EQ(kept.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(kept.status().message(), ::testing::HasSubstr(slow + ": at 60"));
+  EXPECT_THAT(kept.status().message(), ::testing::HasSubstr("--fps 30"));
+}
+
 TEST(OwnMocapTest, AViconFolderWithTwoSubjectsNamesThemAndBuildsEither) {
   const std::string dir = testing::MakeViconCorpus(
       testing::MakeTempDir("own_vicon"), {"15", "16", "17", "21"});
