@@ -62,7 +62,7 @@ absl::StatusOr<int> ChooseGroup(const MocapCollection& m,
     for (const std::string& w : m.groups[g].skeletons.near_misses)
       why.push_back(w);
   }
-  return absl::FailedPreconditionError(absl::StrCat(
+  return absl::InvalidArgumentError(absl::StrCat(
       o.data_dir, " holds ", used.size(),
       " skeletons and a graph needs one: ", absl::StrJoin(listed, ", "),
       why.empty()
@@ -77,6 +77,19 @@ absl::StatusOr<int> ChooseGroup(const MocapCollection& m,
       " (or --clips), or build one graph per skeleton with `motiongraph "
       "import ",
       o.data_dir, " --out-dir DIR`"));
+}
+
+// The group's units as its first file's, or, where its files differ (two
+// export pipelines, say), each unit with its number of files.
+std::string UnitsOfGroup(const MocapCollection& m, const MocapGroup& group) {
+  std::map<std::string, int> files;
+  for (int s : group.skeletons.members) ++files[m.skeletons[s].unit_name];
+  if (files.size() <= 1) return m.skeletons[group.skeletons.members[0]].units;
+  std::vector<std::string> parts;
+  for (const auto& [unit, n] : files)
+    parts.push_back(absl::StrCat(unit, " (", n, n == 1 ? " file)" : " files)"));
+  return absl::StrCat(absl::StrJoin(parts, ", "),
+                      ", guessed per file: they differ");
 }
 
 // The report lines about the group: skeleton files, units, size, splits.
@@ -95,7 +108,7 @@ void ReportGroup(const MocapCollection& m, int g, GraphSources& out) {
       first.skeleton->num_joints()));
   out.report.push_back(
       absl::StrFormat("units: %s; the figure is %.2f m tall, feet at %.3f m",
-                      first.units, group.stature_m, group.floor_m));
+                      UnitsOfGroup(m, group), group.stature_m, group.floor_m));
   for (const std::string& n : group.notes) out.report.push_back(n);
   for (const std::string& w : group.warnings) out.warnings.push_back(w);
   // Which skeleton a file that could not be read belongs to is unknown: every
@@ -138,8 +151,9 @@ absl::Status AssignLabels(const GraphSourceOptions& o,
     std::vector<std::string> parts;
     for (const auto& [label, n] : count)
       parts.push_back(absl::StrCat(label, " ", n));
-    out.report.push_back(absl::StrCat("labels: automatic by root speed (",
-                                      absl::StrJoin(parts, ", "), " clips)"));
+    out.report.push_back(absl::StrCat(
+        "labels: automatic by root speed (clips: ", absl::StrJoin(parts, ", "),
+        ")"));
   }
   return absl::OkStatus();
 }

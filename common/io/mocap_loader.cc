@@ -148,7 +148,7 @@ class Loader {
     const double m = sk.source().metres_per_unit;
     out_.skeletons.push_back(
         {path, std::make_shared<const Skeleton>(std::move(sk)),
-         absl::StrFormat("ASF :units (%.6g m per unit)", m)});
+         absl::StrFormat("ASF :units (%.6g m per unit)", m), "ASF :units"});
     const int index = static_cast<int>(out_.skeletons.size()) - 1;
     by_path_[key] = index;
     return index;
@@ -170,10 +170,11 @@ class Loader {
 
   absl::Status LoadBvh(const std::string& path) {
     BvhReadOptions bvh;
-    std::string units;
+    std::string units, unit_name;
     if (o_.bvh_metres_per_unit > 0) {
       bvh.metres_per_unit = o_.bvh_metres_per_unit;
-      units = absl::StrCat(UnitName(bvh.metres_per_unit), " (--bvh-scale)");
+      unit_name = UnitName(bvh.metres_per_unit);
+      units = absl::StrCat(unit_name, " (--bvh-scale)");
     } else {
       // Read in file units, measure the figure, then read in the likely unit.
       bvh.metres_per_unit = 1.0;
@@ -185,9 +186,12 @@ class Loader {
       const UnitGuess guess =
           GuessLengthUnit(std::max(size.stature, size.extent_horizontal));
       bvh.metres_per_unit = guess.metres_per_unit;
+      unit_name =
+          guess.plausible ? std::string(guess.unit_name) : "centimetres";
       units = guess.plausible
                   ? absl::StrFormat(
-                        "%s (guessed: in them %s's figure is %.2f m tall)",
+                        "%s (guessed: in these units %s's figure is %.2f m "
+                        "tall)",
                         guess.unit_name, fs::path(path).filename().string(),
                         guess.stature_m)
                   : absl::StrFormat(
@@ -198,7 +202,7 @@ class Loader {
     MG_ASSIGN_OR_RETURN(BvhData data, ReadBvhFile(path, bvh));
     out_.skeletons.push_back(
         {path, std::make_shared<const Skeleton>(std::move(data.skeleton)),
-         units});
+         units, unit_name});
     AddClip(static_cast<int>(out_.skeletons.size()) - 1, std::move(data.clip));
     return absl::OkStatus();
   }

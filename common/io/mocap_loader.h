@@ -59,9 +59,12 @@ struct LoadedSkeleton {
   std::string path;
   std::shared_ptr<const Skeleton> skeleton;
   // How its length unit was set: "ASF :units (0.05644 m per unit)",
-  // "centimetres (guessed: in them 16_15.bvh's figure is 1.74 m tall)",
-  // "centimetres (--bvh-scale)".
+  // "centimetres (guessed: in these units 16_15.bvh's figure is 1.74 m
+  // tall)", "centimetres (--bvh-scale)".
   std::string units;
+  // The unit alone ("centimetres", "inches", "ASF :units"), to tell files of
+  // one skeleton in different units apart.
+  std::string unit_name;
 };
 
 struct LoadedClip {

@@ -120,8 +120,9 @@ TEST_F(SynthesisTest, FeetAreCleanedUnlessTheRequestSaysNo) {
   // lag only where legs were slowed (MetricsToProto's own test checks the
   // fields are carried).
   EXPECT_LT(a.max_speed_limited_lag_m(), 0.1);
-  if (a.speed_limited_leg_frames() == 0)
+  if (a.speed_limited_leg_frames() == 0) {
     EXPECT_EQ(a.max_speed_limited_lag_m(), 0.0);
+  }
   // The pop yardstick reaches the wire: some joint moves, none faster than
   // its source ever turns it by much on a straight line.
   for (const v1::Metrics* m : {&a, &b}) {

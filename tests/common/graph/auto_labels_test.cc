@@ -35,8 +35,8 @@ TEST(AutoLabelsTest, SubjectSixteenIsLabelledAsCmuDescribesIt) {
   bool reported = false;
   for (const std::string& line : src.report)
     reported |= line ==
-                "labels: automatic by root speed (jump 9, run 23, "
-                "walk 26 clips)";
+                "labels: automatic by root speed (clips: jump 9, run 23, "
+                "walk 26)";
   EXPECT_TRUE(reported);
 }
 

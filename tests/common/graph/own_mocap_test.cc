@@ -59,6 +59,19 @@ TEST(OwnMocapTest, BvhFoldersInAnyUnitMakeOneGraphWithDefaults) {
   }
   // The same motion in two units: the same graph, up to text rounding.
   EXPECT_NEAR(kept[0], kept[1], 0.02);
+  // Both in one folder: one skeleton, its files counted per unit (the
+  // report named the first file's unit only).
+  const std::string mixed = base + "/mixed";
+  ASSERT_EQ(testing::WriteBvhCorpus(mixed, "16_15,16_16", 0.01), 2);
+  ASSERT_EQ(testing::WriteBvhCorpus(mixed, "16_17,16_19,16_21", 0.0254), 3);
+  GraphSourceOptions o;
+  o.data_dir = mixed;
+  o.fps = 30;
+  ASSERT_OK_AND_ASSIGN(GraphSources src, LoadGraphSources(o));
+  EXPECT_EQ(src.db->num_clips(), 5);
+  EXPECT_TRUE(Reports(src,
+                      "units: centimetres (2 files), inches (3 files), "
+                      "guessed per file: they differ; the figure is 1.7"));
 }
 
 // Takes at two frame rates: resampled to --fps, or with --fps 0 (keep the
@@ -92,10 +105,10 @@ TEST(OwnMocapTest, AViconFolderWithTwoSubjectsNamesThemAndBuildsEither) {
   GraphSourceOptions o;
   o.data_dir = dir;
   o.fps = 30;
-  EXPECT_STATUS(LoadGraphSources(o), absl::StatusCode::kFailedPrecondition,
+  EXPECT_STATUS(LoadGraphSources(o), absl::StatusCode::kInvalidArgument,
                 "holds 2 skeletons and a graph needs one: 'Justin' (4 clips "
                 "from Justin.ASF");
-  EXPECT_STATUS(LoadGraphSources(o), absl::StatusCode::kFailedPrecondition,
+  EXPECT_STATUS(LoadGraphSources(o), absl::StatusCode::kInvalidArgument,
                 "--skeleton Justin");
   o.skeleton = "Justin";
   ASSERT_OK_AND_ASSIGN(GraphSources justin, LoadGraphSources(o));
