@@ -358,7 +358,10 @@ absl::StatusOr<MocapCollection> LoadMocap(std::span<const std::string> paths,
     if (ext == ".asf") continue;
     if (!IsMocapExtension(ext)) {
       return absl::InvalidArgumentError(absl::StrCat(
-          f, ": unknown mocap file type: expected .asf, .amc or .bvh"));
+          f, ": unknown mocap file type: expected .asf, .amc or .bvh",
+          ext == ".json" ? " (motion that synth or the client wrote as JSON "
+                           "is for scripts; write .bvh to read it back)"
+                         : ""));
     }
     motion_names.push_back(Stem(f));
     if (!options.clip_glob.empty() &&

@@ -16,6 +16,7 @@
 #include "server/cli/paths.h"
 #include "server/cli/progress_bar.h"
 #include "server/cli/search_flags.h"
+#include "server/limits.h"
 
 namespace motiongraph::cli {
 namespace {
@@ -155,9 +156,11 @@ int Finish(const char* verb, const SynthArgs& args, const MotionGraph& g,
   return code;
 }
 
-// Paths longer than this get a units warning, and from kProgressPathM on a
-// progress bar (metres).
-constexpr double kLongPathM = 1000;
+// Paths longer than this get a units warning — a server's default path
+// length limit, so a drawing in centimetres is caught where a server would
+// refuse it (583 m of a 5 m drawing went by with none) — and from
+// kProgressPathM on a progress bar (metres).
+constexpr double kLongPathM = server::ServerLimits{}.max_path_length_m;
 constexpr double kProgressPathM = 100;
 
 int RunSynth(const SynthArgs& args) {
@@ -172,8 +175,9 @@ int RunSynth(const SynthArgs& args) {
     std::fprintf(stderr,
                  "motiongraph synth: warning: the path is %.0f m long "
                  "(coordinates are metres; in centimetres or millimetres, "
-                 "divide them by 100 or 1000)\n",
-                 path->length_m());
+                 "divide them by 100 or 1000); a motiongraph-server takes "
+                 "%.0f m by default (--max-path-length-m)\n",
+                 path->length_m(), kLongPathM);
   }
   const PreparedGraph prepared =
       PrepareGraph(*std::move(graph), args.trajectory_s);
