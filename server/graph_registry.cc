@@ -18,14 +18,6 @@ std::shared_ptr<const LoadedGraph> MakeLoadedGraph(std::string name,
   return g;
 }
 
-bool IsValidGraphName(absl::string_view name) {
-  if (name.empty() || name.size() > 64) return false;
-  return std::all_of(name.begin(), name.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
-           (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
-  });
-}
-
 absl::Status GraphRegistry::Add(std::shared_ptr<const LoadedGraph> graph) {
   if (!IsValidGraphName(graph->name)) {
     return absl::InvalidArgumentError(

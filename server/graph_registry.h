@@ -19,6 +19,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
+#include "common/graph/graph_file.h"
 #include "common/graph/motion_graph.h"
 #include "common/synthesis/synthesis.h"
 
@@ -47,9 +48,8 @@ std::shared_ptr<const LoadedGraph> MakeLoadedGraph(std::string name,
                                                    std::string origin,
                                                    MotionGraph graph);
 
-// True for 1-64 characters of [A-Za-z0-9._-]: names appear in file names,
-// logs and metadata.
-bool IsValidGraphName(absl::string_view name);
+// Graph names: IsValidGraphName (common/graph/graph_file.h).
+using ::motiongraph::IsValidGraphName;
 
 class GraphRegistry {
  public:

@@ -1,6 +1,7 @@
 // Graph file serialisation with bounds-checked parsing.
 #include "common/graph/graph_file.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -353,6 +354,14 @@ absl::Status WriteGraphFile(const std::string& path, const MotionGraph& graph) {
 absl::StatusOr<MotionGraph> ReadGraphFile(const std::string& path) {
   MG_ASSIGN_OR_RETURN(std::string bytes, ReadFile(path, kMaxPayload + 64));
   return ParseGraph(bytes, BaseName(path));
+}
+
+bool IsValidGraphName(absl::string_view name) {
+  if (name.empty() || name.size() > 64) return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+           (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
+  });
 }
 
 }  // namespace motiongraph

@@ -36,6 +36,11 @@ absl::StatusOr<MotionGraph> ParseGraph(absl::string_view bytes,
 absl::Status WriteGraphFile(const std::string& path, const MotionGraph& graph);
 absl::StatusOr<MotionGraph> ReadGraphFile(const std::string& path);
 
+// True for 1-64 characters of [A-Za-z0-9._-], the names a server serves
+// (a graph file's stem under --graphs): they appear in file names, logs and
+// metadata.
+bool IsValidGraphName(absl::string_view name);
+
 }  // namespace motiongraph
 
 #endif  // MOTIONGRAPH_COMMON_GRAPH_GRAPH_FILE_H_

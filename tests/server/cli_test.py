@@ -238,6 +238,18 @@ class CliTest(unittest.TestCase):
                 # The flag reached the build: its figure is 0.5 m per unit.
                 self.assertIn("0.5 m per unit (--bvh-scale)", r.stdout)
 
+    def test_build_warns_of_a_name_no_server_serves(self):
+        out = os.path.join(WORK, "My Walks (v2).mgraph")
+        r = run("build", "--data", os.path.join(DATA, "16"), "--clips", "16_1[1-3]",
+                "--fps", "30", "--no-check", "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("warning: motiongraph-server --graphs would not serve it: its "
+                      "name 'My Walks (v2)'", r.stdout)
+        self.assertNotIn("would not serve", run(
+            "build", "--data", os.path.join(DATA, "16"), "--clips", "16_1[1-3]",
+            "--fps", "30", "--no-check", "--out",
+            os.path.join(WORK, "my-walks_v2.mgraph")).stdout)
+
     def test_a_truncated_take_is_named_or_left_out_on_request(self):
         # A folder of takes, one cut off mid-frame: the build names it by its
         # path and line and says how to build from the rest; with the flag it
