@@ -5,6 +5,8 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
@@ -13,24 +15,64 @@
 namespace motiongraph {
 namespace {
 
-// The name with its side swapped, or "" if it names no side.
-std::string OtherSide(const std::string& name) {
-  static constexpr std::array<std::pair<const char*, const char*>, 4> kPairs = {
-      {{"Left", "Right"}, {"Right", "Left"}, {"L_", "R_"}, {"R_", "L_"}}};
-  for (const auto& [from, to] : kPairs) {
-    const absl::string_view f(from);
-    if (name.size() > f.size() && absl::StartsWith(name, f)) {
-      return absl::StrCat(to, absl::string_view(name).substr(f.size()));
+// Names with the side swapped, most specific rule first (empty if the name
+// names no side). A namespace before the last ':' ("mixamo:LeftUpLeg") is
+// kept; on the rest: "Left"/"Right" at its start or after '_' or ' '
+// ("LeftUpLeg", "Character1_LeftFoot"), a "L_"/"R_" prefix, a " L "/" R "
+// word ("Bip01 L Thigh"), a "_l"/"_r"/".L"/".R" suffix ("thigh_l",
+// "upperarm.L"), and ASF's side letter before a lower-case name ("lfemur").
+std::vector<std::string> OtherSides(const std::string& name) {
+  const std::size_t colon = name.rfind(':');
+  const std::size_t at = colon == std::string::npos ? 0 : colon + 1;
+  const absl::string_view ns = absl::string_view(name).substr(0, at);
+  const absl::string_view base = absl::string_view(name).substr(at);
+  std::vector<std::string> out;
+  const auto swapped = [&](std::size_t pos, std::size_t len,
+                           absl::string_view to) {
+    out.push_back(
+        absl::StrCat(ns, base.substr(0, pos), to, base.substr(pos + len)));
+  };
+  for (const auto& [from, to] :
+       {std::pair<absl::string_view, absl::string_view>{"Left", "Right"},
+        {"Right", "Left"}}) {
+    for (std::size_t p = base.find(from); p != absl::string_view::npos;
+         p = base.find(from, p + 1)) {
+      if ((p == 0 || base[p - 1] == '_' || base[p - 1] == ' ') &&
+          base.size() > p + from.size()) {
+        swapped(p, from.size(), to);
+        break;
+      }
     }
   }
-  // ASF: lfemur / rfemur — a side letter before a lower-case name.
-  if (name.size() > 1 && (name[0] == 'l' || name[0] == 'r') &&
-      std::islower(static_cast<unsigned char>(name[1]))) {
-    std::string other = name;
-    other[0] = name[0] == 'l' ? 'r' : 'l';
-    return other;
+  for (const auto& [from, to] :
+       {std::pair<absl::string_view, absl::string_view>{"L_", "R_"},
+        {"R_", "L_"}}) {
+    if (base.size() > from.size() && absl::StartsWith(base, from))
+      swapped(0, from.size(), to);
   }
-  return "";
+  for (const auto& [from, to] :
+       {std::pair<absl::string_view, absl::string_view>{" L ", " R "},
+        {" R ", " L "}}) {
+    if (const std::size_t p = base.find(from); p != absl::string_view::npos)
+      swapped(p, from.size(), to);
+  }
+  for (const auto& [from, to] :
+       {std::pair<absl::string_view, absl::string_view>{"_l", "_r"},
+        {"_r", "_l"},
+        {"_L", "_R"},
+        {"_R", "_L"},
+        {".l", ".r"},
+        {".r", ".l"},
+        {".L", ".R"},
+        {".R", ".L"}}) {
+    if (base.size() > from.size() && absl::EndsWith(base, from))
+      swapped(base.size() - from.size(), from.size(), to);
+  }
+  if (base.size() > 1 && (base[0] == 'l' || base[0] == 'r') &&
+      std::islower(static_cast<unsigned char>(base[1]))) {
+    swapped(0, 1, base[0] == 'l' ? "r" : "l");
+  }
+  return out;
 }
 
 }  // namespace
@@ -41,18 +83,20 @@ absl::StatusOr<std::vector<int>> MirrorJointMap(const Skeleton& skeleton) {
   int paired = 0;
   for (int j = 0; j < n; ++j) {
     map[j] = j;
-    const std::string other = OtherSide(skeleton.names()[j]);
-    if (other.empty()) continue;
-    const int k = skeleton.FindJoint(other);
-    if (k >= 0) {
-      map[j] = k;
-      ++paired;
+    for (const std::string& other : OtherSides(skeleton.names()[j])) {
+      const int k = skeleton.FindJoint(other);
+      if (k >= 0 && k != j) {
+        map[j] = k;
+        ++paired;
+        break;
+      }
     }
   }
   if (paired == 0) {
     return absl::InvalidArgumentError(
         "cannot mirror: no joint names a side (lfemur/rfemur, "
-        "LeftUpLeg/RightUpLeg, L_/R_)");
+        "LeftUpLeg/RightUpLeg with any prefix:, L_/R_, _l/_r, .L/.R, "
+        "' L '/' R ')");
   }
   for (int j = 1; j < n; ++j) {
     const int p = skeleton.parents()[j];

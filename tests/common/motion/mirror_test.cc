@@ -2,7 +2,9 @@
 // subject 16's nearly symmetric one, and mirrored graph sources.
 #include "common/motion/mirror.h"
 
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "common/graph/graph_sources.h"
 #include "common/motion/kinematics.h"
@@ -124,6 +126,40 @@ TEST(MirrorTest, ExactOnASymmetricSkeleton) {
     }
   }
   EXPECT_LT(WorstMirrorError(sk, c, MirrorClip(c, map, "m"), map), 1e-5);
+}
+
+// Other tools' side names pair up too: Mixamo's namespace ("mixamo:LeftUpLeg"
+// turned mirroring off), a character prefix, Unreal's "_l", Blender's ".L",
+// 3ds Max's " L " word.
+TEST(MirrorTest, PairsSidesNamedTheWayOtherToolsNameThem) {
+  const std::vector<std::array<const char*, 4>> kNames = {
+      {"mixamo:LeftUpLeg", "mixamo:LeftFoot", "mixamo:RightUpLeg",
+       "mixamo:RightFoot"},
+      {"Character1_LeftUpLeg", "Character1_LeftFoot", "Character1_RightUpLeg",
+       "Character1_RightFoot"},
+      {"thigh_l", "foot_l", "thigh_r", "foot_r"},
+      {"thigh.L", "foot.L", "thigh.R", "foot.R"},
+      {"Bip01 L Thigh", "Bip01 L Foot", "Bip01 R Thigh", "Bip01 R Foot"}};
+  for (const auto& names : kNames) {
+    SkeletonBuilder b("legs");
+    b.AddJoint({.name = "root"});
+    b.AddJoint({.name = names[0],
+                .parent = "root",
+                .offset_m = glm::vec3(0.1f, -0.4f, 0.0f)});
+    b.AddJoint({.name = names[1],
+                .parent = names[0],
+                .offset_m = glm::vec3(0.0f, -0.4f, 0.1f)});
+    b.AddJoint({.name = names[2],
+                .parent = "root",
+                .offset_m = glm::vec3(-0.1f, -0.4f, 0.0f)});
+    b.AddJoint({.name = names[3],
+                .parent = names[2],
+                .offset_m = glm::vec3(0.0f, -0.4f, 0.1f)});
+    ASSERT_OK_AND_ASSIGN(BuiltSkeleton built, b.Build());
+    SCOPED_TRACE(names[0]);
+    ASSERT_OK_AND_ASSIGN(std::vector<int> map, MirrorJointMap(built.skeleton));
+    EXPECT_EQ(map, (std::vector<int>{0, 3, 4, 1, 2}));
+  }
 }
 
 TEST(MirrorTest, RefusesSkeletonsWithoutSides) {
