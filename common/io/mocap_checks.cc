@@ -2,12 +2,14 @@
 #include "common/io/mocap_checks.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "common/base/file_io.h"
+#include "common/motion/foot_contacts.h"
 
 namespace motiongraph {
 namespace {
@@ -173,6 +175,67 @@ void CheckGroup(const MocapLoadOptions& o, MocapCollection& m, int g) {
   }
 }
 
+// The rate of AMC files, which carry none, is a guess (--amc-fps, 120 Hz as
+// CMU's): at twice the real rate every motion plays at double speed. Feet
+// tell: a leg plants about once a second walking (CMU subject 16's walks
+// 0.6-1.35 Hz, median 0.9) and up to about 1.5 Hz running, but walks
+// recorded at 60 Hz and read at 120 plant 1.4-2.0 times a second (median
+// 1.7). Above this median over a group's clips, a warning names --amc-fps.
+constexpr double kMaxPlantsPerLegPerSecond = 1.5;
+
+// Plants per leg per second of a clip while its root moves at least 0.5 m/s
+// (0 if it moves for less than a second or has no legs): a leg's plant
+// starts where any of its contact points becomes planted.
+double PlantsPerLegPerSecond(const Skeleton& skeleton, const Clip& clip) {
+  const FootContactTable t = DetectClipContacts(skeleton, clip);
+  const int n = clip.num_frames();
+  const int half = std::max(1, static_cast<int>(0.125 * clip.frame_rate_hz));
+  if (t.points.empty() || n <= 2 * half) return 0;
+  int legs = 0;
+  for (const ContactPoint& p : t.points) legs = std::max(legs, p.leg + 1);
+  int plants = 0, moving = 0;
+  std::uint32_t before = 0;
+  for (int f = half; f + half < n; ++f) {
+    std::uint32_t planted = 0;
+    for (std::size_t p = 0; p < t.points.size(); ++p) {
+      if (t.contact(f, static_cast<int>(p))) planted |= 1u << t.points[p].leg;
+    }
+    const glm::vec3 d =
+        clip.root_positions[f + half] - clip.root_positions[f - half];
+    if (std::hypot(d.x, d.z) * clip.frame_rate_hz / (2 * half) >= 0.5) {
+      ++moving;
+      plants += std::popcount(planted & ~before);
+    }
+    before = planted;
+  }
+  const double moving_s = moving / clip.frame_rate_hz;
+  return moving_s >= 1.0 ? plants / (legs * moving_s) : 0;
+}
+
+// Warns, naming --amc-fps, when a group read from AMC files plants its feet
+// faster than people do.
+void CheckAmcRate(const MocapLoadOptions& o, MocapCollection& m, int g) {
+  MocapGroup& group = m.groups[g];
+  const LoadedSkeleton& first = m.skeletons[group.skeletons.members[0]];
+  if (first.skeleton->source().format != SourceFormat::kAsf) return;
+  std::vector<double> rates;
+  for (int c : group.clips) {
+    const double r = PlantsPerLegPerSecond(*first.skeleton, m.clips[c].clip);
+    if (r > 0) rates.push_back(r);
+  }
+  if (rates.empty() || Median(rates) <= kMaxPlantsPerLegPerSecond) return;
+  const std::string line = absl::StrFormat(
+      "skeleton '%s': read at %.6g Hz (AMC files carry no frame rate), each "
+      "foot plants %.1f times a second in the median clip, where people "
+      "walking plant about once and running at most %.1f times: if these "
+      "files were recorded at a lower rate, give it with --amc-fps (60 Hz "
+      "read as 120 plays at double speed)",
+      group.skeletons.name, o.amc_frame_rate_hz, Median(rates),
+      kMaxPlantsPerLegPerSecond);
+  group.warnings.push_back(line);
+  m.warnings.push_back(line);
+}
+
 }  // namespace
 
 void CheckAndGroupMocap(const MocapLoadOptions& o, MocapCollection& m) {
@@ -181,8 +244,10 @@ void CheckAndGroupMocap(const MocapLoadOptions& o, MocapCollection& m) {
     c.figure = MeasureFigure(*m.skeletons[c.skeleton_index].skeleton, c.clip);
   }
   Group(o, m);
-  for (int g = 0; g < static_cast<int>(m.groups.size()); ++g)
+  for (int g = 0; g < static_cast<int>(m.groups.size()); ++g) {
     CheckGroup(o, m, g);
+    CheckAmcRate(o, m, g);
+  }
 }
 
 }  // namespace motiongraph

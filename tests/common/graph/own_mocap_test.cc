@@ -99,6 +99,36 @@ TEST(OwnMocapTest, TakesAtTwoRatesAreResampledOrNamed) {
   EXPECT_THAT(kept.status().message(), ::testing::HasSubstr("--fps 30"));
 }
 
+// AMC files carry no frame rate: walks recorded at 60 Hz read at the default
+// 120 Hz plant each foot twice as often as people do, and the warning names
+// --amc-fps; read at 60 Hz, and the real 120 Hz takes, get none.
+TEST(OwnMocapTest, AmcWalksAtHalfTheRateReadAsCmuSayWhichRateToGive) {
+  const std::string dir = testing::MakeTempDir("own_amc60");
+  testing::CopyAs(testing::DataPath("16/16.asf"), dir + "/16.asf");
+  for (const char* t : {"16_15", "16_16", "16_21", "16_22"}) {
+    ASSERT_OK_AND_ASSIGN(
+        std::string text,
+        ReadFile(testing::DataPath(std::string("16/") + t + ".amc")));
+    testing::WriteText(dir + "/" + t + ".amc", testing::AmcAtHalfRate(text));
+  }
+  const auto warns = [](const MocapCollection& m) {
+    for (const std::string& w : m.warnings) {
+      if (absl::StrContains(w, "--amc-fps")) return true;
+    }
+    return false;
+  };
+  const std::vector<std::string> half = {dir}, full = {testing::DataPath("16")};
+  MocapLoadOptions o;
+  ASSERT_OK_AND_ASSIGN(MocapCollection fast, LoadMocap(half, o));
+  EXPECT_TRUE(warns(fast));
+  o.amc_frame_rate_hz = 60;
+  ASSERT_OK_AND_ASSIGN(MocapCollection right, LoadMocap(half, o));
+  EXPECT_FALSE(warns(right));
+  ASSERT_OK_AND_ASSIGN(MocapCollection real,
+                       LoadMocap(full, MocapLoadOptions{}));
+  EXPECT_FALSE(warns(real));
+}
+
 TEST(OwnMocapTest, AViconFolderWithTwoSubjectsNamesThemAndBuildsEither) {
   const std::string dir = testing::MakeViconCorpus(
       testing::MakeTempDir("own_vicon"), {"15", "16", "17", "21"});

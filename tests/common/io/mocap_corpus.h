@@ -87,6 +87,24 @@ inline void WriteText(const std::string& path, const std::string& text) {
   EXPECT_TRUE(WriteFileAtomically(path, text).ok()) << path;
 }
 
+// The text of an AMC with every other frame left out and the rest numbered
+// 1, 2, ...: the take as a system recording at half the rate would write it.
+inline std::string AmcAtHalfRate(const std::string& text) {
+  std::vector<std::string> lines = absl::StrSplit(text, '\n');
+  std::vector<std::string> out;
+  int frame = 0;
+  for (const std::string& line : lines) {
+    int number = 0;
+    if (absl::SimpleAtoi(line, &number)) {
+      frame = number;
+      if (frame % 2 == 1) out.push_back(absl::StrCat((frame + 1) / 2));
+      continue;
+    }
+    if (frame == 0 || frame % 2 == 1) out.push_back(line);
+  }
+  return absl::StrJoin(out, "\n");
+}
+
 // A Vicon-style folder with two skeletons: subject 16 as "Justin.ASF" with
 // takes "Justin.Walk<trial>.AMC" for the `walks` trials, and subject 14 as
 // "rory.asf" with "Rory.Sit<trial>.amc" (case mixed on purpose).
