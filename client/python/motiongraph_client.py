@@ -196,8 +196,15 @@ def read_path_file(path):
             continue
         header_possible = False
         if len(fields) not in (2, 3):
-            raise InvalidInput('%s:%d: expected "x,z" or "x,z,label", got %d field(s)'
-                               % (path, n, len(fields)))
+            hint = ""
+            if len(fields) == 1:
+                # What separates the fields instead (as synth says).
+                for sep, name in ((";", "semicolons"), ("\t", "tabs"), (" ", "spaces")):
+                    if sep in line.strip():
+                        hint = " (fields are separated by commas; this line has %s)" % name
+                        break
+            raise InvalidInput('%s:%d: expected "x,z" or "x,z,label", got %d field(s)%s'
+                               % (path, n, len(fields), hint))
         try:
             x, z = float(fields[0]), float(fields[1])
         except ValueError:

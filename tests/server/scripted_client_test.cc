@@ -140,6 +140,10 @@ TEST_F(ScriptedClientTest, PythonClientFollowsAPathFileOfYourOwn) {
   EXPECT_EQ(nan.exit_code, 2);  // Invalid input, as synth, with file and line.
   EXPECT_THAT(nan.output, ::testing::HasSubstr("nan.csv:2:"));
   EXPECT_THAT(nan.output, ::testing::HasSubstr("is not finite"));
+  ASSERT_OK(WriteFileAtomically(dir.File("semi.csv"), "0;0\n0;3\n"));
+  const CommandResult semi = Python("path " + dir.File("semi.csv"));
+  EXPECT_EQ(semi.exit_code, 2);
+  EXPECT_THAT(semi.output, ::testing::HasSubstr("this line has semicolons"));
   const CommandResult missing = Python("path " + dir.File("missing.json"));
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_THAT(missing.output, ::testing::HasSubstr("missing.json"));
