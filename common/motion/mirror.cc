@@ -95,8 +95,17 @@ absl::StatusOr<std::vector<int>> MirrorJointMap(const Skeleton& skeleton) {
   if (paired == 0) {
     return absl::InvalidArgumentError(
         "cannot mirror: no joint names a side (lfemur/rfemur, "
-        "LeftUpLeg/RightUpLeg with any prefix:, L_/R_, _l/_r, .L/.R, "
-        "' L '/' R ')");
+        "LeftUpLeg/RightUpLeg, also after a prefix such as mixamo: or "
+        "Character1_, L_/R_, _l/_r, .L/.R, ' L '/' R ')");
+  }
+  // Several rules may match a name: partners must name each other.
+  for (int j = 0; j < n; ++j) {
+    if (map[map[j]] != j) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "cannot mirror: joint '", skeleton.names()[j], "' pairs with '",
+          skeleton.names()[map[j]], "', which pairs with '",
+          skeleton.names()[map[map[j]]], "'"));
+    }
   }
   for (int j = 1; j < n; ++j) {
     const int p = skeleton.parents()[j];

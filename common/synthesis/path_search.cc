@@ -74,15 +74,15 @@ absl::Status ValidateOptions(const SearchOptions& o) {
   return absl::OkStatus();
 }
 
-// The graph's labels for a message: quoted, the empty label of clips that
-// have none (ones the labels file or the automatic labelling left out) as
-// "(unlabelled clips)".
+// The labels a search may ask for, quoted, for a message; the empty label
+// of clips that have none (ones the labels file or the automatic labelling
+// left out) cannot be asked for and is not listed ("none" if nothing is).
 std::string LabelList(const MotionGraph& g) {
-  return absl::StrJoin(
-      g.labels(), ", ", [](std::string* out, const std::string& l) {
-        absl::StrAppend(
-            out, l.empty() ? "(unlabelled clips)" : absl::StrCat("'", l, "'"));
-      });
+  std::vector<std::string> named;
+  for (const std::string& l : g.labels()) {
+    if (!l.empty()) named.push_back(absl::StrCat("'", l, "'"));
+  }
+  return named.empty() ? "none" : absl::StrJoin(named, ", ");
 }
 
 // Per label: whether `labels` asks for it (all when `labels` is empty).

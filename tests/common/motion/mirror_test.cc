@@ -162,6 +162,22 @@ TEST(MirrorTest, PairsSidesNamedTheWayOtherToolsNameThem) {
   }
 }
 
+// Partners must name each other: leg_l's partner is leg_r, and reg_l (whose
+// "r" could be a side letter) must not take leg_l.
+TEST(MirrorTest, RefusesPartnersThatDoNotNameEachOther) {
+  SkeletonBuilder b("legs");
+  b.AddJoint({.name = "root"});
+  for (const char* name : {"leg_l", "leg_r", "reg_l"}) {
+    b.AddJoint({.name = name,
+                .parent = "root",
+                .offset_m = glm::vec3(0.1f, -0.4f, 0.0f)});
+  }
+  ASSERT_OK_AND_ASSIGN(BuiltSkeleton built, b.Build());
+  EXPECT_STATUS(MirrorJointMap(built.skeleton),
+                absl::StatusCode::kInvalidArgument,
+                "joint 'reg_l' pairs with 'leg_l', which pairs with 'leg_r'");
+}
+
 TEST(MirrorTest, RefusesSkeletonsWithoutSides) {
   SkeletonBuilder b("spine");
   b.AddJoint({.name = "root"});
