@@ -59,7 +59,8 @@ absl::StatusOr<std::vector<std::pair<std::string, std::string>>> ListGraphFiles(
   }
   std::vector<std::pair<std::string, std::string>> out;
   for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
-    if (!e.is_regular_file(ec) || e.path().extension() != ".mgraph") continue;
+    if (!e.is_regular_file(ec) || e.path().extension() != kGraphFileExtension)
+      continue;
     out.emplace_back(e.path().stem().string(), e.path().string());
   }
   if (ec) {

@@ -287,10 +287,12 @@ grpc::Status SteerHandler::Run() {
   if (FinishReader(*inbox, kCloseGrace)) {
     // The call is cancelled, so the client sees CANCELLED: say so here too
     // (the log and the server's counters said OK).
-    return GrpcError(absl::StatusCode::kCancelled,
-                     "the client kept its side of the stream open 2 s past "
-                     "the summary (it closes it, WritesDone, once the "
-                     "summary is in)");
+    return GrpcError(
+        absl::StatusCode::kCancelled,
+        absl::StrCat("the client kept its side of the stream open ",
+                     kCloseGrace.count() / 1000.0,
+                     " s past the summary (it closes it, WritesDone, once "
+                     "the summary is in)"));
   }
   return out.status;
 }

@@ -41,6 +41,9 @@ absl::StatusOr<MotionGraph> ReadGraphFile(const std::string& path);
 // metadata.
 bool IsValidGraphName(absl::string_view name);
 
+// The extension a server's --graphs directory is read for.
+inline constexpr char kGraphFileExtension[] = ".mgraph";
+
 }  // namespace motiongraph
 
 #endif  // MOTIONGRAPH_COMMON_GRAPH_GRAPH_FILE_H_

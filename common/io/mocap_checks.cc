@@ -2,14 +2,15 @@
 #include "common/io/mocap_checks.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
+#include <cstdio>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "common/base/file_io.h"
 #include "common/motion/foot_contacts.h"
+#include "common/motion/kinematics.h"
 
 namespace motiongraph {
 namespace {
@@ -176,62 +177,150 @@ void CheckGroup(const MocapLoadOptions& o, MocapCollection& m, int g) {
 }
 
 // The rate of AMC files, which carry none, is a guess (--amc-fps, 120 Hz as
-// CMU's): at twice the real rate every motion plays at double speed. Feet
-// tell: a leg plants about once a second walking (CMU subject 16's walks
-// 0.6-1.35 Hz, median 0.9) and up to about 1.5 Hz running, but walks
-// recorded at 60 Hz and read at 120 plant 1.4-2.0 times a second (median
-// 1.7). Above this median over a group's clips, a warning names --amc-fps.
-constexpr double kMaxPlantsPerLegPerSecond = 1.5;
+// CMU's); read at twice the real rate every motion plays at double speed.
+// Heights do not depend on the rate, so two measures of a clip's moving
+// frames (root at least kMovingMps) tell, one per gait:
+//  - a walk (never both feet off the floor) strides at most about once a
+//    second per leg: subject 16's walks 0.71-1.13, read at 240 Hz 1.37-2.62
+//    (a stride: the ankle lifts kLiftM above its floor level, the 5th
+//    percentile of its heights in the clip, after coming within kDownM);
+//  - a run (both feet off the floor in at least kFlightShare of its frames)
+//    falls no faster than gravity: the root's downward acceleration, 95th
+//    percentile over 0.05 s steps, 1.0-1.1 g in subject 16's runs, 2.8-3.4 g
+//    read at 240 Hz.
+// When most of a group's measured clips are beyond these, a warning names
+// --amc-fps. (Foot contacts, tried first, found no plant at all in runs read
+// at twice their rate.)
+constexpr double kMovingMps = 0.5;
+constexpr double kLiftM = 0.06;
+constexpr double kDownM = 0.03;
+constexpr double kFlightShare = 0.01;
+constexpr double kMaxWalkStridesPerSecond = 1.3;
+constexpr double kMaxRunFallG = 1.6;
+constexpr double kGravityMps2 = 9.81;
 
-// Plants per leg per second of a clip while its root moves at least 0.5 m/s
-// (0 if it moves for less than a second or has no legs): a leg's plant
-// starts where any of its contact points becomes planted.
-double PlantsPerLegPerSecond(const Skeleton& skeleton, const Clip& clip) {
-  const FootContactTable t = DetectClipContacts(skeleton, clip);
-  const int n = clip.num_frames();
-  const int half = std::max(1, static_cast<int>(0.125 * clip.frame_rate_hz));
-  if (t.points.empty() || n <= 2 * half) return 0;
-  int legs = 0;
-  for (const ContactPoint& p : t.points) legs = std::max(legs, p.leg + 1);
-  int plants = 0, moving = 0;
-  std::uint32_t before = 0;
+struct GaitSpeed {
+  bool measured = false;
+  bool runs = false;
+  double strides_per_s = 0;
+  double fall_g = 0;
+};
+
+GaitSpeed MeasureGaitSpeed(const Skeleton& skeleton, const Clip& clip) {
+  GaitSpeed out;
+  const std::vector<FootLeg> legs = FindLegs(skeleton);
+  const int n = clip.num_frames(), joints = skeleton.num_joints();
+  const double hz = clip.frame_rate_hz;
+  const int half = std::max(1, static_cast<int>(0.125 * hz));
+  const int step = std::max(1, static_cast<int>(std::lround(0.05 * hz)));
+  if (legs.empty() || n <= 2 * std::max(half, step)) return out;
+  std::vector<std::uint8_t> moving(n, 0);
+  int moving_frames = 0;
   for (int f = half; f + half < n; ++f) {
-    std::uint32_t planted = 0;
-    for (std::size_t p = 0; p < t.points.size(); ++p) {
-      if (t.contact(f, static_cast<int>(p))) planted |= 1u << t.points[p].leg;
-    }
     const glm::vec3 d =
         clip.root_positions[f + half] - clip.root_positions[f - half];
-    if (std::hypot(d.x, d.z) * clip.frame_rate_hz / (2 * half) >= 0.5) {
-      ++moving;
-      plants += std::popcount(planted & ~before);
-    }
-    before = planted;
+    moving[f] = std::hypot(d.x, d.z) * hz / (2 * half) >= kMovingMps;
+    moving_frames += moving[f];
   }
-  const double moving_s = moving / clip.frame_rate_hz;
-  return moving_s >= 1.0 ? plants / (legs * moving_s) : 0;
+  const double moving_s = moving_frames / hz;
+  if (moving_s < 0.5) return out;
+  out.measured = true;
+  std::vector<glm::vec3> world(static_cast<std::size_t>(n) * joints);
+  ForwardKinematicsClip(skeleton, clip, world);
+  const auto height = [&](int f, int j) {
+    return static_cast<double>(
+        world[static_cast<std::size_t>(f) * joints + j].y);
+  };
+  const auto floor_of = [&](int j) {
+    std::vector<double> h(n);
+    for (int f = 0; f < n; ++f) h[f] = height(f, j);
+    std::nth_element(h.begin(), h.begin() + n / 20, h.end());
+    return h[n / 20];
+  };
+  // Strides, and frames with no ankle or toe near its floor (flight).
+  int strides = 0;
+  std::vector<std::uint8_t> foot_down(n, 0);
+  for (const FootLeg& leg : legs) {
+    const double ankle_floor = floor_of(leg.ankle);
+    bool down = false;
+    for (int f = 0; f < n; ++f) {
+      const double h = height(f, leg.ankle) - ankle_floor;
+      if (h < kDownM) {
+        down = true;
+        foot_down[f] = 1;
+      } else if (down && h > kLiftM) {
+        down = false;
+        strides += moving[f];
+      }
+    }
+    if (leg.toe >= 0) {
+      const double toe_floor = floor_of(leg.toe);
+      for (int f = 0; f < n; ++f)
+        foot_down[f] |= height(f, leg.toe) - toe_floor < kDownM;
+    }
+  }
+  int flight = 0;
+  for (int f = 0; f < n; ++f) flight += moving[f] && !foot_down[f];
+  out.runs = flight >= kFlightShare * moving_frames;
+  out.strides_per_s = strides / (legs.size() * moving_s);
+  // Downward acceleration of the root over moving frames.
+  std::vector<double> fall;
+  const double dt = step / hz;
+  for (int f = step; f + step < n; ++f) {
+    if (!moving[f]) continue;
+    fall.push_back(-(clip.root_positions[f + step].y -
+                     2.0f * clip.root_positions[f].y +
+                     clip.root_positions[f - step].y) /
+                   (dt * dt * kGravityMps2));
+  }
+  if (!fall.empty()) {
+    std::nth_element(fall.begin(), fall.begin() + fall.size() * 95 / 100,
+                     fall.end());
+    out.fall_g = fall[fall.size() * 95 / 100];
+  }
+  return out;
 }
 
-// Warns, naming --amc-fps, when a group read from AMC files plants its feet
-// faster than people do.
+// Warns, naming --amc-fps, when most clips of a group read from AMC files
+// move faster than their gait allows.
 void CheckAmcRate(const MocapLoadOptions& o, MocapCollection& m, int g) {
   MocapGroup& group = m.groups[g];
   const LoadedSkeleton& first = m.skeletons[group.skeletons.members[0]];
   if (first.skeleton->source().format != SourceFormat::kAsf) return;
-  std::vector<double> rates;
+  int measured = 0, fast_walks = 0, fast_runs = 0;
+  std::vector<double> walk_strides, run_falls;
   for (int c : group.clips) {
-    const double r = PlantsPerLegPerSecond(*first.skeleton, m.clips[c].clip);
-    if (r > 0) rates.push_back(r);
+    const GaitSpeed s = MeasureGaitSpeed(*first.skeleton, m.clips[c].clip);
+    if (!s.measured) continue;
+    ++measured;
+    if (s.runs) {
+      run_falls.push_back(s.fall_g);
+      fast_runs += s.fall_g > kMaxRunFallG;
+    } else {
+      walk_strides.push_back(s.strides_per_s);
+      fast_walks += s.strides_per_s > kMaxWalkStridesPerSecond;
+    }
   }
-  if (rates.empty() || Median(rates) <= kMaxPlantsPerLegPerSecond) return;
+  if (measured == 0 || 2 * (fast_walks + fast_runs) <= measured) return;
+  std::vector<std::string> why;
+  if (fast_walks > 0) {
+    why.push_back(absl::StrFormat(
+        "%d walks stride %.1f times a second per leg in the median (people "
+        "walk at most about %.1f)",
+        fast_walks, Median(walk_strides), kMaxWalkStridesPerSecond));
+  }
+  if (fast_runs > 0) {
+    why.push_back(absl::StrFormat(
+        "%d runs fall at %.1f g in the median (a runner in flight falls at "
+        "1 g)",
+        fast_runs, Median(run_falls)));
+  }
   const std::string line = absl::StrFormat(
-      "skeleton '%s': read at %.6g Hz (AMC files carry no frame rate), each "
-      "foot plants %.1f times a second in the median clip, where people "
-      "walking plant about once and running at most %.1f times: if these "
-      "files were recorded at a lower rate, give it with --amc-fps (60 Hz "
-      "read as 120 plays at double speed)",
-      group.skeletons.name, o.amc_frame_rate_hz, Median(rates),
-      kMaxPlantsPerLegPerSecond);
+      "skeleton '%s': read at %.6g Hz (AMC files carry no frame rate), %d of "
+      "%d clips move faster than people can: %s; if these files were "
+      "recorded at a lower rate, give it with --amc-fps",
+      group.skeletons.name, o.amc_frame_rate_hz, fast_walks + fast_runs,
+      measured, absl::StrJoin(why, "; "));
   group.warnings.push_back(line);
   m.warnings.push_back(line);
 }

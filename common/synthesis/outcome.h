@@ -5,8 +5,9 @@
 // A path synthesis *followed* the path when it reached the path's end, the
 // character never strayed further than the follow tolerance from the drawn
 // line (SynthesisOptions::follow_tolerance_m, or a third of a smaller
-// drawing's size, not below what its walkable version may leave out:
-// FollowToleranceFor; cross-track) and the drawn line traced
+// drawing's size, not below what its walkable version may leave out unless
+// that is over half its size: FollowToleranceFor; cross-track) and the drawn
+// line traced
 // in order came within that tolerance of the walk (none left out or skipped:
 // SynthesisMetrics::max_path_miss_m); every other outcome says why it did not.
 // Checked in this order, the first that applies wins:

@@ -137,7 +137,8 @@ inline constexpr NumericParameter kFollowTolerance{
     "Report 'cannot follow' when the character strays further than this from "
     "the path, or the path traced in order gets further than this from the "
     "walk (less for a drawing under 3 m across: a third of its size, not "
-    "below what its walkable version may leave out)"};
+    "below what its walkable version may leave out unless that is over half "
+    "its size)"};
 
 // A drawing smaller than three follow tolerances is held to a third of its
 // size (its bounding box's diagonal) instead, but never to less than its

@@ -141,13 +141,18 @@ int RunBuild(BuildArgs& args, std::vector<std::string> tokens) {
   PrintSourcesReport(in->sources);
   // A server serves graph files by their stem: say so now, not when the
   // server leaves it out.
-  if (const std::string stem = std::filesystem::path(args.out).stem();
-      !IsValidGraphName(stem)) {
+  const std::filesystem::path out(args.out);
+  if (const std::string stem = out.stem(); !IsValidGraphName(stem)) {
     std::printf(
         "  warning: motiongraph-server --graphs would not serve it: its name "
         "'%s' is not 1-64 characters of A-Z a-z 0-9 . _ - (rename the "
         "file)\n",
         stem.c_str());
+  } else if (out.extension() != kGraphFileExtension) {
+    std::printf(
+        "  warning: motiongraph-server --graphs would not serve it: it reads "
+        "only %s files (rename the file)\n",
+        kGraphFileExtension);
   }
   PrintRunTimes(built->report.stages, times, built->report.warnings);
   if (!args.no_check) PrintGraphCheck(std::move(built->graph));

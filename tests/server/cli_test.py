@@ -245,6 +245,9 @@ class CliTest(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("warning: motiongraph-server --graphs would not serve it: its "
                       "name 'My Walks (v2)'", r.stdout)
+        r = run("build", "--data", os.path.join(DATA, "16"), "--clips", "16_1[1-3]",
+                "--fps", "30", "--no-check", "--out", os.path.join(WORK, "walks.bin"))
+        self.assertIn("would not serve it: it reads only .mgraph files", r.stdout)
         self.assertNotIn("would not serve", run(
             "build", "--data", os.path.join(DATA, "16"), "--clips", "16_1[1-3]",
             "--fps", "30", "--no-check", "--out",

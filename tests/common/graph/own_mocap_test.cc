@@ -100,33 +100,48 @@ TEST(OwnMocapTest, TakesAtTwoRatesAreResampledOrNamed) {
 }
 
 // AMC files carry no frame rate: walks recorded at 60 Hz read at the default
-// 120 Hz plant each foot twice as often as people do, and the warning names
-// --amc-fps; read at 60 Hz, and the real 120 Hz takes, get none.
-TEST(OwnMocapTest, AmcWalksAtHalfTheRateReadAsCmuSayWhichRateToGive) {
-  const std::string dir = testing::MakeTempDir("own_amc60");
-  testing::CopyAs(testing::DataPath("16/16.asf"), dir + "/16.asf");
-  for (const char* t : {"16_15", "16_16", "16_21", "16_22"}) {
-    ASSERT_OK_AND_ASSIGN(
-        std::string text,
-        ReadFile(testing::DataPath(std::string("16/") + t + ".amc")));
-    testing::WriteText(dir + "/" + t + ".amc", testing::AmcAtHalfRate(text));
-  }
-  const auto warns = [](const MocapCollection& m) {
-    for (const std::string& w : m.warnings) {
-      if (absl::StrContains(w, "--amc-fps")) return true;
+// 120 Hz stride twice as often as people walk, and runs fall at about 4 g;
+// the warning names --amc-fps. Read at 60 Hz, and the real 120 Hz takes of
+// both kinds, get none.
+TEST(OwnMocapTest, AmcTakesAtHalfTheRateReadAsCmuSayWhichRateToGive) {
+  const auto half_rate = [](const std::string& name,
+                            std::vector<std::string> takes) {
+    const std::string dir = testing::MakeTempDir(name);
+    testing::CopyAs(testing::DataPath("16/16.asf"), dir + "/16.asf");
+    for (const std::string& t : takes) {
+      absl::StatusOr<std::string> text =
+          ReadFile(testing::DataPath("16/" + t + ".amc"));
+      EXPECT_TRUE(text.ok()) << text.status();
+      testing::WriteText(dir + "/" + t + ".amc",
+                         testing::AmcAtHalfRate(text.value_or("")));
     }
-    return false;
+    return std::vector<std::string>{dir};
   };
-  const std::vector<std::string> half = {dir}, full = {testing::DataPath("16")};
+  const auto warning = [](const MocapCollection& m) -> std::string {
+    for (const std::string& w : m.warnings) {
+      if (absl::StrContains(w, "--amc-fps")) return w;
+    }
+    return "";
+  };
+  const std::vector<std::string> walks =
+      half_rate("own_amc60_walks", {"16_15", "16_16", "16_21", "16_22"});
+  const std::vector<std::string> runs =
+      half_rate("own_amc60_runs", {"16_35", "16_36", "16_37", "16_38"});
   MocapLoadOptions o;
-  ASSERT_OK_AND_ASSIGN(MocapCollection fast, LoadMocap(half, o));
-  EXPECT_TRUE(warns(fast));
+  ASSERT_OK_AND_ASSIGN(MocapCollection fast_walks, LoadMocap(walks, o));
+  EXPECT_THAT(warning(fast_walks), ::testing::HasSubstr("4 of 4 clips"));
+  EXPECT_THAT(warning(fast_walks), ::testing::HasSubstr("walks stride"));
+  ASSERT_OK_AND_ASSIGN(MocapCollection fast_runs, LoadMocap(runs, o));
+  EXPECT_THAT(warning(fast_runs), ::testing::HasSubstr("runs fall at"));
   o.amc_frame_rate_hz = 60;
-  ASSERT_OK_AND_ASSIGN(MocapCollection right, LoadMocap(half, o));
-  EXPECT_FALSE(warns(right));
+  ASSERT_OK_AND_ASSIGN(MocapCollection right_walks, LoadMocap(walks, o));
+  EXPECT_EQ(warning(right_walks), "");
+  ASSERT_OK_AND_ASSIGN(MocapCollection right_runs, LoadMocap(runs, o));
+  EXPECT_EQ(warning(right_runs), "");
+  const std::vector<std::string> full = {testing::DataPath("16")};
   ASSERT_OK_AND_ASSIGN(MocapCollection real,
                        LoadMocap(full, MocapLoadOptions{}));
-  EXPECT_FALSE(warns(real));
+  EXPECT_EQ(warning(real), "");
 }
 
 TEST(OwnMocapTest, AViconFolderWithTwoSubjectsNamesThemAndBuildsEither) {
