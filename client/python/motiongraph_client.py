@@ -709,6 +709,8 @@ def cmd_steer(args, stub):
         inputs_to_send = inputs
     first_frame, summary_seen, finished = (threading.Event(), threading.Event(),
                                            threading.Event())
+    # Set with either of the two above, so waits end at once on them.
+    wake = threading.Event()
     clock = {}
     # The server ends a session it hears nothing from for --steer-idle-timeout-s
     # (30 s by default) and takes at most 60 messages per second: between
@@ -734,7 +736,8 @@ def cmd_steer(args, stub):
                 due = clock["t0"] + t
                 if now >= due:
                     return False
-                if finished.wait(min(due - now, sent[0] + KEEPALIVE_S - now)):
+                wake.wait(min(due - now, sent[0] + KEEPALIVE_S - now))
+                if finished.is_set() or summary_seen.is_set():
                     return True
                 if time.monotonic() >= sent[0] + KEEPALIVE_S:
                     sent[0] = time.monotonic()
@@ -757,9 +760,7 @@ def cmd_steer(args, stub):
             return
         yield pb.SteerRequest(end=pb.SteerEnd())
         # Close our side once the summary is in, as the protocol asks.
-        while not summary_seen.wait(0.1):
-            if finished.is_set():
-                return
+        wake.wait()
 
     header, summary, frames, chunks, late = None, None, [], [], 0
     error = None
@@ -786,6 +787,7 @@ def cmd_steer(args, stub):
             elif kind == "summary":
                 summary = message.summary
                 summary_seen.set()
+                wake.set()
     except grpc.RpcError as e:
         # After its summary the session is complete (a draining server ends it
         # and then closes the call); before it, keep what arrived.
@@ -793,6 +795,7 @@ def cmd_steer(args, stub):
             error = e
     finally:
         finished.set()
+        wake.set()
     if error is not None:
         if header is not None and frames:
             save(args, header, frames, None)
