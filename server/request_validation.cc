@@ -9,6 +9,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "common/base/status_macros.h"
+#include "common/synthesis/path_io.h"
 #include "common/synthesis/search_parameters.h"
 #include "server/log.h"
 
@@ -104,6 +105,39 @@ absl::Status CheckLabels(const motiongraph::v1::SearchParameters& p,
     }
     o->labels.push_back(label);
   }
+  return absl::OkStatus();
+}
+
+// The per-segment labels (path_labels): none, or one per segment of `points`,
+// each a label of the graph; as arc stretches for the search (LabelStretches).
+absl::Status CheckPathLabels(const motiongraph::v1::SynthesizeRequest& r,
+                             const std::vector<glm::dvec2>& points,
+                             const LoadedGraph& g, SearchOptions* o) {
+  if (r.path_labels_size() == 0) return absl::OkStatus();
+  if (r.path_labels_size() + 1 != static_cast<int>(points.size())) {
+    return InvalidArgumentError(StrCat("path_labels has ", r.path_labels_size(),
+                                       " entries; a path of ", points.size(),
+                                       " points takes ", points.size() - 1,
+                                       " (one per segment) or none"));
+  }
+  const auto known = g.graph.labels();
+  PathFile file{points, {}};
+  for (int i = 0; i < r.path_labels_size(); ++i) {
+    const std::string& label = r.path_labels(i);
+    if (label.empty() ||
+        std::find(known.begin(), known.end(), label) == known.end()) {
+      std::vector<std::string> names;
+      for (const std::string& k : known) {
+        if (!k.empty()) names.push_back(k);
+      }
+      return InvalidArgumentError(
+          StrCat("path_labels[", i, "] ", QuoteForLog(label, 64),
+                 " is not a label of graph '", g.name, "' (its labels: ",
+                 names.empty() ? "none" : absl::StrJoin(names, ", "), ")"));
+    }
+    file.labels.push_back(label);
+  }
+  o->path_labels = LabelStretches(file);
   return absl::OkStatus();
 }
 
@@ -218,6 +252,7 @@ absl::StatusOr<SynthesisPlan> PlanSynthesis(
   if (absl::Status s = CheckLabels(r.search(), g, &plan.search); !s.ok()) {
     return s;
   }
+  MG_RETURN_IF_ERROR(CheckPathLabels(r, *points, g, &plan.search));
   MG_RETURN_IF_ERROR(
       CheckSearch(r.search(), limits, &plan.search, &plan.synthesis));
   MG_RETURN_IF_ERROR(CheckMotion(r.has_cleanup(), r.cleanup(),

@@ -456,12 +456,14 @@ def motion_options(args):
     return {"cleanup": not args.no_cleanup, "transition_blend": blend}
 
 
-def follow(args, stub, points):
-    """Synthesize along `points`; saves and reports like every path verb."""
+def follow(args, stub, points, path_labels=()):
+    """Synthesize along `points` (with a label per segment, or none); saves and
+    reports like every path verb."""
     request = pb.SynthesizeRequest(graph=first_graph(args, stub), client_tag="python-example",
                                    **motion_options(args))
     for x, z in points:
         request.path.add(x_m=x, z_m=z)
+    request.path_labels.extend(path_labels)
     request.search.labels.extend(l for l in args.labels.split(",") if l)
     stream = stub.Synthesize(request, metadata=metadata(args), timeout=args.timeout)
     header, frames, summary, timing = collect(stream)
@@ -485,11 +487,7 @@ def cmd_circle(args, stub):
 
 def cmd_path(args, stub):
     points, labels = read_path_file(args.file)
-    if labels:
-        print("motiongraph_client: %s: its per-segment labels are not sent (Synthesize takes "
-              "no path labels; motiongraph synth --path uses them)" % args.file,
-              file=sys.stderr)
-    return follow(args, stub, points)
+    return follow(args, stub, points, labels)
 
 
 def cmd_random(args, stub):
@@ -928,7 +926,9 @@ def main():
     p = verbs.add_parser("path", help="Follow your own path from a file (JSON or CSV, as "
                          "motiongraph synth --path reads); write BVH or JSON. Exit codes as "
                          "for circle")
-    p.add_argument("file", help='path.json ({"points": [[x, z], ...]}) or path.csv (x,z lines)')
+    p.add_argument("file", help='path.json ({"points": [[x, z], ...], optional "labels": '
+                   '[one per segment]}) or path.csv (x,z or x,z,label lines); labels are sent '
+                   'as path_labels')
     p.add_argument("--graph", default="", help=graph_help)
     p.add_argument("--labels", default="", help="motion kinds to use, e.g. walk (see list)")
     p.add_argument("--out", default="", help="OUT.bvh or OUT.json")

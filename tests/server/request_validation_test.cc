@@ -129,6 +129,48 @@ TEST_F(RequestValidationTest, RejectsMalformedPaths) {
                 "path is 63 m long; this server accepts at most 40 m");
 }
 
+// Per-segment labels ("walk here, run there"): one per segment, each a
+// label of the graph, become the search's arc stretches.
+TEST_F(RequestValidationTest, PathLabelsBecomeStretchesOrAreNamed) {
+  auto db = testing::RandomDatabase(3, 4, 40);
+  ASSERT_NE(db, nullptr);
+  GraphBuildOptions o;
+  o.window_s = 0.3;
+  o.accept = AcceptRule::kBestFraction;
+  o.keep_fraction = 0.35;
+  ASSERT_OK_AND_ASSIGN(
+      BuiltGraph built,
+      BuildMotionGraph(*db, {"walk", "walk", "run", "run"}, o));
+  const auto labelled = MakeLoadedGraph("l", "test", std::move(built.graph));
+  v1::SynthesizeRequest r = Line(4);
+  r.add_path()->set_z_m(10);
+  r.add_path_labels("walk");
+  r.add_path_labels("run");
+  ASSERT_OK_AND_ASSIGN(SynthesisPlan plan,
+                       PlanSynthesis(r, *labelled, limits_));
+  ASSERT_EQ(plan.search.path_labels.size(), 2u);
+  EXPECT_EQ(plan.search.path_labels[0].label, "walk");
+  EXPECT_DOUBLE_EQ(plan.search.path_labels[0].to_m, 4.0);
+  EXPECT_EQ(plan.search.path_labels[1].label, "run");
+  EXPECT_DOUBLE_EQ(plan.search.path_labels[1].to_m, 10.0);
+  r.set_path_labels(1, "swim");
+  EXPECT_STATUS(PlanSynthesis(r, *labelled, limits_),
+                StatusCode::kInvalidArgument,
+                "path_labels[1] \"swim\" is not a label of graph 'l' (its "
+                "labels: ");
+  r.set_path_labels(1, "");
+  EXPECT_STATUS(PlanSynthesis(r, *labelled, limits_),
+                StatusCode::kInvalidArgument, "path_labels[1]");
+  r.add_path_labels("walk");
+  EXPECT_STATUS(PlanSynthesis(r, *labelled, limits_),
+                StatusCode::kInvalidArgument,
+                "path_labels has 3 entries; a path of 3 points takes 2");
+  // None is the default: no stretches.
+  r.clear_path_labels();
+  ASSERT_OK_AND_ASSIGN(plan, PlanSynthesis(r, *labelled, limits_));
+  EXPECT_TRUE(plan.search.path_labels.empty());
+}
+
 TEST_F(RequestValidationTest, RejectsOptionsOutOfRange) {
   v1::SynthesizeRequest r = Line(10);
   r.mutable_search()->set_keep_ratio(1.5);

@@ -140,6 +140,20 @@ TEST_F(ScriptedClientTest, PythonClientFollowsAPathFileOfYourOwn) {
   EXPECT_EQ(nan.exit_code, 2);  // Invalid input, as synth, with file and line.
   EXPECT_THAT(nan.output, ::testing::HasSubstr("nan.csv:2:"));
   EXPECT_THAT(nan.output, ::testing::HasSubstr("is not finite"));
+  // Per-segment labels are sent (they were dropped with a note), so a label
+  // the graph lacks is refused as synth refuses it. (Walk then run is
+  // followed too, but this graph's walks and runs hardly connect and the
+  // search takes seconds: synth the same.)
+  ASSERT_OK(WriteFileAtomically(dir.File("walk-run.csv"),
+                                "x,z,label\n0,0\n0,3,walk\n0,6,walk\n"));
+  const CommandResult labelled = Python("path " + dir.File("walk-run.csv"));
+  EXPECT_EQ(labelled.exit_code, 0) << labelled.output;
+  EXPECT_THAT(labelled.output, ::testing::HasSubstr("outcome: reached_end"));
+  ASSERT_OK(WriteFileAtomically(dir.File("swim.csv"),
+                                "x,z,label\n0,0\n0,3,walk\n0,6,swim\n"));
+  const CommandResult swim = Python("path " + dir.File("swim.csv"));
+  EXPECT_EQ(swim.exit_code, 2) << swim.output;
+  EXPECT_THAT(swim.output, ::testing::HasSubstr("path_labels[1] \"swim\""));
   ASSERT_OK(WriteFileAtomically(dir.File("semi.csv"), "0;0\n0;3\n"));
   const CommandResult semi = Python("path " + dir.File("semi.csv"));
   EXPECT_EQ(semi.exit_code, 2);
