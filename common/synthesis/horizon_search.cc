@@ -236,14 +236,6 @@ double HorizonSearch::LowerBoundToCome(const Child& c, const State& next,
   // Float tracks: a millimetre of slack per frame keeps the bound admissible.
   constexpr double kSlackM = 1e-3;
   const int left = run_n_ - next.frames;
-  // The bound never exceeds the last deviation d: when even d at every frame
-  // could not cut the child, it is not computed (0 is a bound too). Likewise
-  // below, block by block. A child that the full bound would cut now is always
-  // cut; only the value kept for later checks against a better incumbent is
-  // weaker, which costs almost nothing (expansions +0.2% on the hard-path
-  // suite) and saves most of the path lookups in a first horizon, where the
-  // bound rarely cuts (its first chunk: +10% CPU with full sums, none now).
-  if (left * c.last_d2 + TerminalCost(c.last_d2) < need) return 0.0;
   const double g = next.arc - c.last_arc;
   const double to_end = glm::length(c.last_xz - end_);
   // BestProgress(k, next.node), read straight from the node's row while the
@@ -263,6 +255,61 @@ double HorizonSearch::LowerBoundToCome(const Child& c, const State& next,
     return c.last_arc + moved >= halt_arc_ &&
            to_end - moved <= o_.halt_radius_m;
   };
+  // Mismatches to come: while every arc the root can have reached k frames on
+  // lies in the stretch wanting label L that holds at the child's last frame,
+  // and no walk from next.node can have played a frame of L yet, frame k is
+  // of another kind and costs mismatch_m2 — up to the first frame that could
+  // halt (frames after a halt do not count; the halting one does). Both
+  // conditions only weaken with k, so their ends are found by bisection. The
+  // deviation bound below counts the same frames, so the two add.
+  double labels_lb = 0;
+  if (o_.label_lower_bound && !labels_.frames_to_label.empty() &&
+      next.node >= 0) {
+    const int want = labels_.At(c.last_arc);
+    if (want >= 0 && want < static_cast<int>(labels_.frames_to_label.size()) &&
+        !labels_.frames_to_label[want].empty()) {
+      const int reach = labels_.frames_to_label[want][next.node];
+      const double until = labels_.StretchEnd(c.last_arc);
+      // Largest k in [0, hi] with pred(k) true, pred monotone (true first).
+      auto last_true = [&](int hi, auto pred) {
+        int lo = 0;
+        while (lo < hi) {
+          const int mid = (lo + hi + 1) / 2;
+          if (pred(mid))
+            lo = mid;
+          else
+            hi = mid - 1;
+        }
+        return lo;
+      };
+      int k = std::min(left, reach);
+      k = last_true(k,
+                    [&](int m) { return c.last_arc + moved_after(m) < until; });
+      // Frames up to and including the first that may halt.
+      const int before_halt =
+          last_true(k, [&](int m) { return !may_halt(moved_after(m)); });
+      if (before_halt < k) k = before_halt + 1;
+      labels_lb = k * labels_.mismatch_m2;
+    }
+  }
+  return labels_lb +
+         DeviationToCome(c, left, need - labels_lb, moved_after, may_halt);
+}
+
+// The deviation part of LowerBoundToCome (see there), for `left` frames after
+// child `c`, with its progress and halting tests.
+template <typename MovedAfter, typename MayHalt>
+double HorizonSearch::DeviationToCome(const Child& c, int left, double need,
+                                      const MovedAfter& moved_after,
+                                      const MayHalt& may_halt) const {
+  // The bound never exceeds the last deviation d: when even d at every frame
+  // could not cut the child, it is not computed (0 is a bound too). Likewise
+  // below, block by block. A child that the full bound would cut now is always
+  // cut; only the value kept for later checks against a better incumbent is
+  // weaker, which costs almost nothing (expansions +0.2% on the hard-path
+  // suite) and saves most of the path lookups in a first horizon, where the
+  // bound rarely cuts (its first chunk: +10% CPU with full sums, none now).
+  if (left * c.last_d2 + TerminalCost(c.last_d2) < need) return 0.0;
   double sum = 0, last = 0;
   for (int k0 = 1; k0 <= left; k0 += bound_block_frames_) {
     const int k1 = std::min(left, k0 + bound_block_frames_ - 1);

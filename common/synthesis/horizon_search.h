@@ -58,11 +58,26 @@ struct LabelCosts {
   static constexpr double kStepM = 0.01;
   std::vector<std::int16_t> wanted;
   double mismatch_m2 = 0;
+  // Per entry of `wanted`: the arc (metres) where its run of equal entries
+  // ends (infinity for the last run), so a stretch's end is one lookup.
+  std::vector<double> same_until_m;
+  // Per graph label asked for (others empty) and node: the fewest frames a
+  // walk from the node plays before its first frame of that label (over every
+  // edge of the graph, so a lower bound for any walk the search allows;
+  // kUnreachable if none), for the search's bound on mismatches to come.
+  static constexpr int kUnreachable = 1 << 30;
+  std::vector<std::vector<int>> frames_to_label;
   // The label wanted at arc `s` (metres), -1 for any.
   int At(double s) const {
     if (wanted.empty()) return -1;
     const double i = std::clamp(s / kStepM, 0.0, wanted.size() - 1.0);
     return wanted[static_cast<std::size_t>(i)];
+  }
+  // Where the run of At(s) that holds at `s` ends (metres; at or after s).
+  double StretchEnd(double s) const {
+    if (same_until_m.empty()) return s;
+    const double i = std::clamp(s / kStepM, 0.0, same_until_m.size() - 1.0);
+    return same_until_m[static_cast<std::size_t>(i)];
   }
 };
 
@@ -168,6 +183,10 @@ class HorizonSearch {
   double TerminalCost(double d2) const;
   // Stops early once the bound reaches `need` (what would cut the child).
   double LowerBoundToCome(const Child& c, const State& next, double need) const;
+  template <typename MovedAfter, typename MayHalt>
+  double DeviationToCome(const Child& c, int left, double need,
+                         const MovedAfter& moved_after,
+                         const MayHalt& may_halt) const;
   double Objective(double error, int frames, const Child& last) const;
   double ErrorBound(const State& s) const;
   State Next(const State& s, const Child& c) const;

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <functional>
 #include <limits>
+#include <queue>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
@@ -460,6 +461,41 @@ double EndDistance(const EdgeTracks& t, const Path& p, const Walk& walk) {
   return glm::length(r - p.end());
 }
 
+// For the label with index `label`: per node, the fewest frames a walk from
+// it plays before its first frame of that label (LabelCosts::
+// frames_to_label), by Dijkstra over the reversed graph from every edge that
+// plays it (an edge plays its clip's label from its first frame).
+std::vector<int> FramesToLabel(const MotionGraph& g, int label) {
+  const int nodes = static_cast<int>(g.nodes().size());
+  std::vector<int> dist(nodes, internal::LabelCosts::kUnreachable);
+  std::vector<std::vector<int>> into(nodes);
+  using Item = std::pair<int, int>;  // (frames, node)
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  for (int e = 0; e < static_cast<int>(g.edges().size()); ++e) {
+    const GraphEdge& edge = g.edges()[e];
+    if (internal::EdgeLabel(g, e) == label) {
+      if (dist[edge.from] != 0) open.push({0, edge.from});
+      dist[edge.from] = 0;
+    } else {
+      into[edge.to].push_back(e);
+    }
+  }
+  while (!open.empty()) {
+    const auto [d, v] = open.top();
+    open.pop();
+    if (d > dist[v]) continue;
+    for (int e : into[v]) {
+      const GraphEdge& edge = g.edges()[e];
+      const int through = d + edge.num_frames;
+      if (through < dist[edge.from]) {
+        dist[edge.from] = through;
+        open.push({through, edge.from});
+      }
+    }
+  }
+  return dist;
+}
+
 // SearchOptions::path_labels carried over to the followed path `p`: each
 // stretch's ends are the points of the drawn path at its arcs, found on `p`
 // near the same share of its length; the label wanted per centimetre.
@@ -505,6 +541,21 @@ absl::StatusOr<internal::LabelCosts> PlanLabels(const MotionGraph& g,
         static_cast<std::size_t>(std::ceil(b / internal::LabelCosts::kStepM)));
     for (std::size_t i = i0; i < i1; ++i)
       costs.wanted[i] = static_cast<std::int16_t>(it - g.labels().begin());
+  }
+  // For the search's bound on mismatches to come: where each run of wanted
+  // labels ends, and how far every node is from each label asked for.
+  costs.same_until_m.assign(costs.wanted.size(),
+                            std::numeric_limits<double>::infinity());
+  for (std::size_t i = costs.wanted.size(); i-- > 1;) {
+    costs.same_until_m[i - 1] = costs.wanted[i - 1] == costs.wanted[i]
+                                    ? costs.same_until_m[i]
+                                    : i * internal::LabelCosts::kStepM;
+  }
+  costs.frames_to_label.resize(g.labels().size());
+  for (std::size_t i = 0; i < costs.wanted.size(); ++i) {
+    const int want = costs.wanted[i];
+    if (want >= 0 && costs.frames_to_label[want].empty())
+      costs.frames_to_label[want] = FramesToLabel(g, want);
   }
   return costs;
 }

@@ -98,6 +98,11 @@ struct SearchOptions {
   // covers arc m stays within m of where it was while its path point moves m
   // along the path. Exact either way.
   bool lower_bound = true;
+  // ... and, with path_labels, the mismatches still to come: frames in a
+  // stretch before any walk from the node can play its label (a walk then
+  // run on walk-run, whose walks and runs hardly connect: 5.8M expansions and
+  // a guard without it). Exact either way; off only to measure it.
+  bool label_lower_bound = true;
   bool exhaustive =
       false;  // No pruning at all (the reference for tests and benchmarks).
   const std::atomic<bool>* cancel = nullptr;  // Checked between expansions.

@@ -532,6 +532,7 @@ namespace {
 // progress table, which once made the progress pruning cut feasible walks.)
 TEST(PathSearchLabelsTest, PathLabelsAreServedAndTheSearchStaysExact) {
   int without = 0, with = 0, frames = 0, compared = 0;
+  std::int64_t expansions_with = 0, expansions_without = 0;
   for (std::uint32_t seed = 1; seed <= 12; ++seed) {
     auto db = testing::RandomDatabase(seed, 4, 40);
     ASSERT_NE(db, nullptr);
@@ -569,13 +570,24 @@ TEST(PathSearchLabelsTest, PathLabelsAreServedAndTheSearchStaysExact) {
         << "seed " << seed;
     EXPECT_TRUE(SameEdges(ex.walk, labelled.walk)) << "seed " << seed;
     EXPECT_DOUBLE_EQ(ex.total_error_m2, labelled.total_error_m2);
+    // The bound on mismatches to come changes nothing but the work.
+    o.exhaustive = false;
+    o.label_lower_bound = false;
+    ASSERT_OK_AND_ASSIGN(SearchResult unbounded,
+                         SearchPath(built->graph, tracks, path, o));
+    EXPECT_TRUE(SameEdges(unbounded.walk, labelled.walk)) << "seed " << seed;
+    EXPECT_LE(labelled.expansions, unbounded.expansions) << "seed " << seed;
+    expansions_with += labelled.expansions;
+    expansions_without += unbounded.expansions;
     ++compared;
   }
   std::printf(
       "[search] path labels: %d of %d frames of the wrong kind, %d "
-      "without asking\n",
-      with, frames, without);
+      "without asking; %lld expansions, %lld without the label bound\n",
+      with, frames, without, static_cast<long long>(expansions_with),
+      static_cast<long long>(expansions_without));
   EXPECT_GE(compared, 5);
+  EXPECT_LT(expansions_with, expansions_without);
   EXPECT_LT(with, without);
   // A label the graph lacks, or a stretch off the path, is refused.
   auto db = testing::RandomDatabase(3, 4, 40);
