@@ -180,9 +180,13 @@ def read_path_file(path):
             if not (math.isfinite(x) and math.isfinite(z)):
                 raise InvalidInput("%s: points[%d]: %r is not finite" % (path, i, p))
             out.append((x, z))
-        if not isinstance(labels, list):
-            raise InvalidInput('%s: "labels" must be a list, one per segment' % path)
-        return out, [str(l) for l in labels]
+        if not (isinstance(labels, list) and all(isinstance(l, str) and l for l in labels)):
+            raise InvalidInput('%s: "labels" must be an array of non-empty strings, one per '
+                               'segment' % path)
+        if labels and len(labels) + 1 != len(out):
+            raise InvalidInput('%s: "labels" has %d entries; %d points take %d (one per '
+                               'segment)' % (path, len(labels), len(out), len(out) - 1))
+        return out, labels
     out = []
     header_possible = True
     for n, line in enumerate(text.splitlines(), 1):
@@ -212,8 +216,18 @@ def read_path_file(path):
         if not (math.isfinite(x) and math.isfinite(z)):
             raise InvalidInput("%s:%d: %r is not finite" % (path, n, line.strip()))
         out.append((x, z))
-        # A label names the segment ending at its row.
-        if len(fields) == 3 and fields[2] and len(out) > 1:
+        # A label names the segment ending at its row: none on the first row,
+        # and every later row has one or none does (as synth reads them).
+        has_label = len(fields) == 3 and bool(fields[2])
+        if len(out) == 1:
+            if has_label:
+                raise InvalidInput("%s:%d: the first point takes no label (a label names the "
+                                   "segment ending at its row)" % (path, n))
+        elif has_label and len(out) > 2 and not labels:
+            raise InvalidInput("%s:%d: label given, but earlier rows have none" % (path, n))
+        elif labels and not has_label:
+            raise InvalidInput("%s:%d: missing label (earlier rows have one)" % (path, n))
+        if has_label:
             labels.append(fields[2])
     return out, labels
 

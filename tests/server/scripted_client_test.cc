@@ -154,6 +154,13 @@ TEST_F(ScriptedClientTest, PythonClientFollowsAPathFileOfYourOwn) {
   const CommandResult swim = Python("path " + dir.File("swim.csv"));
   EXPECT_EQ(swim.exit_code, 2) << swim.output;
   EXPECT_THAT(swim.output, ::testing::HasSubstr("path_labels[1] \"swim\""));
+  // Read as synth reads them: the first point takes no label (it was dropped).
+  ASSERT_OK(WriteFileAtomically(dir.File("first.csv"),
+                                "0,0,walk\n0,3,walk\n0,6,walk\n"));
+  const CommandResult first = Python("path " + dir.File("first.csv"));
+  EXPECT_EQ(first.exit_code, 2) << first.output;
+  EXPECT_THAT(first.output, ::testing::HasSubstr(
+                                "first.csv:1: the first point takes no label"));
   ASSERT_OK(WriteFileAtomically(dir.File("semi.csv"), "0;0\n0;3\n"));
   const CommandResult semi = Python("path " + dir.File("semi.csv"));
   EXPECT_EQ(semi.exit_code, 2);
