@@ -517,12 +517,6 @@ absl::StatusOr<internal::LabelCosts> PlanLabels(const MotionGraph& g,
         .first;
   };
   for (const PathLabel& l : o.path_labels) {
-    const auto it = std::find(g.labels().begin(), g.labels().end(), l.label);
-    if (it == g.labels().end()) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("path label '", l.label,
-                       "' is not in the graph (it has: ", LabelList(g), ")"));
-    }
     // Arcs measured along a file's polyline may exceed the resampled path's
     // length slightly (its smooth parts are interpolated): 1% + 1 cm slack.
     if (!(l.from_m >= 0 && l.to_m > l.from_m &&
@@ -531,6 +525,12 @@ absl::StatusOr<internal::LabelCosts> PlanLabels(const MotionGraph& g,
           "path label '", l.label, "' covers [", l.from_m, ", ", l.to_m,
           ") m: expected a non-empty stretch of the drawn path's ",
           drawn.length_m(), " m"));
+    }
+    const auto it = std::find(g.labels().begin(), g.labels().end(), l.label);
+    if (l.label.empty() || it == g.labels().end()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("path label '", l.label,
+                       "' is not in the graph (it has: ", LabelList(g), ")"));
     }
     const double a = on_followed(std::min(l.from_m, drawn.length_m())),
                  b = on_followed(std::min(l.to_m, drawn.length_m()));

@@ -599,6 +599,10 @@ TEST(PathSearchLabelsTest, PathLabelsAreServedAndTheSearchStaysExact) {
   o.path_labels = {{0.0, 3.0, "swim"}};
   EXPECT_STATUS(SearchPath(built.graph, tracks, path, o),
                 absl::StatusCode::kInvalidArgument, "path label 'swim'");
+  // An empty name is no label (not the unlabelled clips').
+  o.path_labels = {{0.0, 3.0, ""}};
+  EXPECT_STATUS(SearchPath(built.graph, tracks, path, o),
+                absl::StatusCode::kInvalidArgument, "path label ''");
   o.path_labels = {{2.0, 9.0, built.graph.labels()[0]}};
   EXPECT_STATUS(SearchPath(built.graph, tracks, path, o),
                 absl::StatusCode::kInvalidArgument, "covers [2, 9) m");
