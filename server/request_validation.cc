@@ -80,30 +80,39 @@ absl::StatusOr<std::vector<glm::dvec2>> CheckPathPoints(
   return points;
 }
 
+// OK if `label` (the request's `field`) is one the graph's clips carry
+// (ListGraphs labels; not the unlabelled clips' empty one); InvalidArgument
+// naming the field and the graph's labels otherwise. The client's value is
+// echoed cut to 64 characters (the status conversion bounds the whole message
+// too).
+absl::Status CheckGraphLabel(const std::string& field, const std::string& label,
+                             const LoadedGraph& g) {
+  const auto known = g.graph.labels();
+  if (!label.empty() &&
+      std::find(known.begin(), known.end(), label) != known.end()) {
+    return absl::OkStatus();
+  }
+  std::vector<std::string> names;
+  for (const std::string& k : known) {
+    if (!k.empty()) names.push_back(k);
+  }
+  return InvalidArgumentError(StrCat(
+      field, " ", QuoteForLog(label, 64), " is not a label of graph '", g.name,
+      "' (its labels: ", names.empty() ? "none" : absl::StrJoin(names, ", "),
+      ")"));
+}
+
 // Each label must be one the graph's clips carry (ListGraphs labels).
 absl::Status CheckLabels(const motiongraph::v1::SearchParameters& p,
                          const LoadedGraph& g, SearchOptions* o) {
-  const auto known = g.graph.labels();
   if (p.labels_size() > 64) {
     return InvalidArgumentError(StrCat("search.labels has ", p.labels_size(),
                                        " entries; at most 64 are allowed"));
   }
   for (int i = 0; i < p.labels_size(); ++i) {
-    const std::string& label = p.labels(i);
-    if (label.empty() ||
-        std::find(known.begin(), known.end(), label) == known.end()) {
-      std::vector<std::string> names;
-      for (const std::string& k : known) {
-        if (!k.empty()) names.push_back(k);
-      }
-      // The client's value is echoed cut to 64 characters (the status
-      // conversion bounds the whole message too).
-      return InvalidArgumentError(
-          StrCat("search.labels[", i, "] ", QuoteForLog(label, 64),
-                 " is not a label of graph '", g.name, "' (its labels: ",
-                 names.empty() ? "none" : absl::StrJoin(names, ", "), ")"));
-    }
-    o->labels.push_back(label);
+    MG_RETURN_IF_ERROR(
+        CheckGraphLabel(StrCat("search.labels[", i, "]"), p.labels(i), g));
+    o->labels.push_back(p.labels(i));
   }
   return absl::OkStatus();
 }
@@ -120,22 +129,11 @@ absl::Status CheckPathLabels(const motiongraph::v1::SynthesizeRequest& r,
                                        " points takes ", points.size() - 1,
                                        " (one per segment) or none"));
   }
-  const auto known = g.graph.labels();
   PathFile file{points, {}};
   for (int i = 0; i < r.path_labels_size(); ++i) {
-    const std::string& label = r.path_labels(i);
-    if (label.empty() ||
-        std::find(known.begin(), known.end(), label) == known.end()) {
-      std::vector<std::string> names;
-      for (const std::string& k : known) {
-        if (!k.empty()) names.push_back(k);
-      }
-      return InvalidArgumentError(
-          StrCat("path_labels[", i, "] ", QuoteForLog(label, 64),
-                 " is not a label of graph '", g.name, "' (its labels: ",
-                 names.empty() ? "none" : absl::StrJoin(names, ", "), ")"));
-    }
-    file.labels.push_back(label);
+    MG_RETURN_IF_ERROR(
+        CheckGraphLabel(StrCat("path_labels[", i, "]"), r.path_labels(i), g));
+    file.labels.push_back(r.path_labels(i));
   }
   o->path_labels = LabelStretches(file);
   return absl::OkStatus();

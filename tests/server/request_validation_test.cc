@@ -17,19 +17,28 @@ using absl::StatusCode;
 class RequestValidationTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    auto db = testing::RandomDatabase(3, 4, 40);
-    ASSERT_NE(db, nullptr);
-    GraphBuildOptions o;
-    o.window_s = 0.3;
-    o.accept = AcceptRule::kBestFraction;
-    o.keep_fraction = 0.35;
-    auto built = BuildMotionGraph(*db, {}, o);
-    ASSERT_TRUE(built.ok()) << built.status();
-    graph_ = MakeLoadedGraph("g", "test", std::move(built->graph));
+    graph_ = TestGraph("g", {});
+    ASSERT_NE(graph_, nullptr);
     limits_.max_path_points = 50;
     limits_.max_path_length_m = 40;
     limits_.max_motion_s = 60;
     limits_.max_frames = 300;  // 30 s at the graph's 10 Hz.
+  }
+
+  // A small random graph named `name`, its four clips labelled `labels` (or
+  // none); null if it cannot be built.
+  static std::shared_ptr<const LoadedGraph> TestGraph(
+      const std::string& name, const std::vector<std::string>& labels) {
+    auto db = testing::RandomDatabase(3, 4, 40);
+    if (db == nullptr) return nullptr;
+    GraphBuildOptions o;
+    o.window_s = 0.3;
+    o.accept = AcceptRule::kBestFraction;
+    o.keep_fraction = 0.35;
+    auto built = BuildMotionGraph(*db, labels, o);
+    EXPECT_TRUE(built.ok()) << built.status();
+    if (!built.ok()) return nullptr;
+    return MakeLoadedGraph(name, "test", std::move(built->graph));
   }
 
   v1::SynthesizeRequest Line(double length) const {
@@ -132,16 +141,8 @@ TEST_F(RequestValidationTest, RejectsMalformedPaths) {
 // Per-segment labels ("walk here, run there"): one per segment, each a
 // label of the graph, become the search's arc stretches.
 TEST_F(RequestValidationTest, PathLabelsBecomeStretchesOrAreNamed) {
-  auto db = testing::RandomDatabase(3, 4, 40);
-  ASSERT_NE(db, nullptr);
-  GraphBuildOptions o;
-  o.window_s = 0.3;
-  o.accept = AcceptRule::kBestFraction;
-  o.keep_fraction = 0.35;
-  ASSERT_OK_AND_ASSIGN(
-      BuiltGraph built,
-      BuildMotionGraph(*db, {"walk", "walk", "run", "run"}, o));
-  const auto labelled = MakeLoadedGraph("l", "test", std::move(built.graph));
+  const auto labelled = TestGraph("l", {"walk", "walk", "run", "run"});
+  ASSERT_NE(labelled, nullptr);
   v1::SynthesizeRequest r = Line(4);
   r.add_path()->set_z_m(10);
   r.add_path_labels("walk");
