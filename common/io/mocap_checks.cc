@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -14,10 +16,16 @@
 namespace motiongraph {
 namespace {
 
+// The value of rank `rank` (0-based, below v.size()) in sorted order.
+double AtRank(std::vector<double> v, std::size_t rank) {
+  std::nth_element(v.begin(), v.begin() + rank, v.end());
+  return v[rank];
+}
+
 double Median(std::vector<double> v) {
   if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
+  const std::size_t middle = v.size() / 2;
+  return AtRank(std::move(v), middle);
 }
 
 // Reports the jumps of every clip and, if asked, replaces it by its pieces.
@@ -233,8 +241,7 @@ GaitSpeed MeasureGaitSpeed(const Skeleton& skeleton, const Clip& clip) {
   const auto floor_of = [&](int j) {
     std::vector<double> h(n);
     for (int f = 0; f < n; ++f) h[f] = height(f, j);
-    std::nth_element(h.begin(), h.begin() + n / 20, h.end());
-    return h[n / 20];
+    return AtRank(std::move(h), n / 20);
   };
   // Strides, and frames with no ankle or toe near its floor (flight).
   int strides = 0;
@@ -272,11 +279,7 @@ GaitSpeed MeasureGaitSpeed(const Skeleton& skeleton, const Clip& clip) {
                      clip.root_positions[f - step].y) /
                    (dt * dt * kGravityMps2));
   }
-  if (!fall.empty()) {
-    std::nth_element(fall.begin(), fall.begin() + fall.size() * 95 / 100,
-                     fall.end());
-    out.fall_g = fall[fall.size() * 95 / 100];
-  }
+  if (!fall.empty()) out.fall_g = AtRank(fall, fall.size() * 95 / 100);
   return out;
 }
 
