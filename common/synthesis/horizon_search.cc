@@ -21,6 +21,16 @@ constexpr std::size_t kFirstHorizonPrimes = 256;
 // at 30 Hz; blocks of 3-6 frames cost the same on the hard-path suite, per
 // frame lookups 20% more).
 constexpr double kBoundBlockS = 0.125;
+// How many partial walks BeamPrime keeps per depth. On the hard-path suite
+// (default build, the same walks either way; fastest of 4 alternating runs)
+// 64 cut the search CPU per second of motion by 42% (7.2 against 12.6 ms) and
+// left the first chunk where it was; 32 and 128-256 did about as well, 8 half
+// as well.
+constexpr std::size_t kBeamWidth = 64;
+// Horizons shorter than this are not beam-primed: their depth-first search is
+// cheap and the beam's cost is not repaid (steering's 1 s plans: 2x the CPU
+// with it; the path search's 0.6 and 1.25 s levels: no gain).
+constexpr double kBeamMinHorizonS = 1.5;
 // Expansions between checks of the clock and the cancel flag.
 constexpr std::int64_t kCheckEvery = 1024;
 
@@ -444,16 +454,85 @@ void HorizonSearch::Prime(const State& start, const std::vector<int>& seed) {
           Objective(s.error + best.error, s.frames + best.frames, best);
       const bool progressed =
           best.halted || best.last_arc - start.arc >= req_.required_progress_m;
-      if (progressed && objective < best_objective_) {
-        best_objective_ = objective;
-        best_.edges = walk;
-        best_.halted = best.halted;
-        best_.objective = objective;
-      }
+      if (progressed) Improve(objective, best.halted, std::move(walk));
       return;
     }
     s = Next(s, best);
   }
+}
+
+// Primes the incumbent by a beam search: depth by depth, every child of the
+// kBeamWidth partial walks with the lowest mean error per frame is evaluated;
+// those that complete a walk are offered, the others compete for the next
+// depth. Greedy priming follows one walk and, from a start whose first
+// choices mislead (a tight S-bend, a 90-degree corner), finds an incumbent
+// 10-100 times the optimum; the beam's is 2-4 times it, and the depth-first
+// search then cuts from its first steps. Any complete walk is a valid upper
+// bound, so the search stays exact.
+void HorizonSearch::BeamPrime(const State& start) {
+  beam_entries_.clear();
+  beam_.assign(1, -1);
+  // The walk of entry i followed by `last`.
+  auto walk_of = [&](int i, const Child& last) {
+    std::vector<std::pair<int, int>> walk;
+    for (; i >= 0; i = beam_entries_[i].parent)
+      walk.emplace_back(beam_entries_[i].edge, beam_entries_[i].frames);
+    std::reverse(walk.begin(), walk.end());
+    walk.emplace_back(last.edge, last.frames);
+    return walk;
+  };
+  while (!beam_.empty()) {
+    beam_candidates_.clear();
+    for (int b : beam_) {
+      const State& s = b < 0 ? start : beam_entries_[b].state;
+      auto consider = [&](int edge) {
+        Child c;
+        if (!Usable(edge) ||
+            !Evaluate(edge, s, run_n_ - s.frames, best_objective_, &c))
+          return;
+        if (!c.complete) {
+          beam_candidates_.push_back(
+              BeamCandidate{(s.error + c.error) / (s.frames + c.frames), b, c});
+          return;
+        }
+        if (c.halted || c.last_arc - start.arc >= req_.required_progress_m) {
+          Improve(Objective(s.error + c.error, s.frames + c.frames, c),
+                  c.halted, walk_of(b, c));
+        }
+      };
+      if (b < 0 && req_.roots != nullptr) {
+        for (int e : *req_.roots) consider(e);
+      } else {
+        for (int e : UsableOut(s.node)) consider(e);
+      }
+    }
+    const std::size_t keep = std::min(kBeamWidth, beam_candidates_.size());
+    std::partial_sort(beam_candidates_.begin(), beam_candidates_.begin() + keep,
+                      beam_candidates_.end(),
+                      [](const BeamCandidate& a, const BeamCandidate& b) {
+                        return a.order != b.order ? a.order < b.order
+                                                  : a.child.edge < b.child.edge;
+                      });
+    beam_.clear();
+    for (std::size_t i = 0; i < keep; ++i) {
+      const BeamCandidate& k = beam_candidates_[i];
+      const State& s = k.parent < 0 ? start : beam_entries_[k.parent].state;
+      // The incumbent may have improved since the candidate was evaluated.
+      if (s.error + k.child.error >= best_objective_) continue;
+      beam_entries_.push_back(
+          BeamEntry{Next(s, k.child), k.parent, k.child.edge, k.child.frames});
+      beam_.push_back(static_cast<int>(beam_entries_.size()) - 1);
+    }
+  }
+}
+
+void HorizonSearch::Improve(double objective, bool halted,
+                            std::vector<std::pair<int, int>> walk) {
+  if (!(objective < best_objective_)) return;
+  best_objective_ = objective;
+  best_.edges = std::move(walk);
+  best_.halted = halted;
+  best_.objective = objective;
 }
 
 void HorizonSearch::Run(const HorizonRequest& request) {
@@ -469,6 +548,13 @@ void HorizonSearch::Run(const HorizonRequest& request) {
   if (!o_.exhaustive && (req_.roots == nullptr || seeded)) {
     Prime(start, seeded ? *req_.seed : std::vector<int>{});
   }
+  const bool beam = !o_.exhaustive && o_.beam_prime &&
+                    run_n_ >= kBeamMinHorizonS * g_.frame_rate_hz();
+  // A later step primes before it expands its start (the children it keeps
+  // are then only those that can beat the beam's walk); the first, whose start
+  // has thousands of children, after its greedy walks (which the beam's
+  // candidates must then beat).
+  if (beam && req_.roots == nullptr) BeamPrime(start);
   children_.clear();
   levels_.clear();
   levels_.push_back(Level{start, 0, 0, 0, -1, 0});
@@ -480,6 +566,7 @@ void HorizonSearch::Run(const HorizonRequest& request) {
     std::vector<int> firsts;
     for (std::size_t i = 0; i < count; ++i) firsts.push_back(children_[i].edge);
     for (int e : firsts) Prime(start, {e});
+    if (beam) BeamPrime(start);
   }
   Search();
 }

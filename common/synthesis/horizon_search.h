@@ -192,6 +192,10 @@ class HorizonSearch {
   State Next(const State& s, const Child& c) const;
   void Expand(const State& s, const std::vector<int>* roots);
   void Prime(const State& start, const std::vector<int>& seed);
+  void BeamPrime(const State& start);
+  // Makes `walk` the incumbent if its objective beats it.
+  void Improve(double objective, bool halted,
+               std::vector<std::pair<int, int>> walk);
   void Offer(double objective, bool halted, const Child& last);
   bool Search();
 
@@ -227,6 +231,20 @@ class HorizonSearch {
   bool time_guard_ = false, expansion_guard_ = false, cancelled_ = false;
   std::vector<Child> children_;
   std::vector<Level> levels_;
+  // BeamPrime's buffers, kept between runs.
+  struct BeamEntry {
+    State state;
+    int parent;  // index in beam_entries_, -1: the start
+    int edge, frames;
+  };
+  struct BeamCandidate {
+    double order;  // mean error per frame of the partial walk
+    int parent;
+    Child child;
+  };
+  std::vector<BeamEntry> beam_entries_;
+  std::vector<BeamCandidate> beam_candidates_;
+  std::vector<int> beam_;
 };
 
 }  // namespace motiongraph::internal

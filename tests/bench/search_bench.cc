@@ -13,7 +13,9 @@
 // hard-path suite (common/synthesis/path_suite) with the default search on
 // each graph — CPU per second of motion over the suite, the walkable paths'
 // mean and worst RMS (against the path followed), the largest deviation, the
-// largest first chunk and how many paths fired a guard or did not halt.
+// largest first chunk and how many paths fired a guard or did not halt; beam:0
+// without the beam search's incumbent (SearchOptions::beam_prime; the same
+// walks, to measure what it saves).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -120,7 +122,9 @@ void BM_Suite(benchmark::State& state) {
   for (auto _ : state) {
     for (const SuitePath& sp : suite) {
       const Path path = *Path::FromPolyline(sp.points, 0.01);
-      auto r = SearchPath(g.graph, g.tracks, path, SearchOptions{});
+      SearchOptions o;
+      o.beam_prime = state.range(1) != 0;
+      auto r = SearchPath(g.graph, g.tracks, path, o);
       if (!r.ok()) {
         state.SkipWithError(std::string(r.status().message()).c_str());
         return;
@@ -154,8 +158,8 @@ void BM_Suite(benchmark::State& state) {
   state.counters["not_halted"] = not_halted;
 }
 BENCHMARK(BM_Suite)
-    ->DenseRange(0, 3)
-    ->ArgName("graph")
+    ->ArgsProduct({{0, 1, 2, 3}, {1, 0}})
+    ->ArgNames({"graph", "beam"})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
 

@@ -189,6 +189,36 @@ TEST(PathSearchTest, LowerBoundPrunesWithoutChangingTheWalk) {
   EXPECT_LT(with_bound, without / 2);
 }
 
+// The beam's incumbent never changes the walk found (it is only an upper
+// bound), and over these random cases the depth-first search expands less
+// with it.
+TEST(PathSearchTest, BeamPrimingKeepsTheWalk) {
+  std::int64_t with_beam = 0, without = 0;
+  int compared = 0;
+  ForEachRandomCase(41, 2, [&](const RandomCase& c) {
+    SearchOptions o;
+    o.horizon_s = 1.5;
+    o.first_horizon_s = 1.5;
+    o.max_motion_s = 8;
+    o.cost_to_go_s = 0.5;
+    ASSERT_OK_AND_ASSIGN(SearchResult a,
+                         SearchPath(c.graph, c.tracks, c.path, o));
+    o.beam_prime = false;
+    ASSERT_OK_AND_ASSIGN(SearchResult b,
+                         SearchPath(c.graph, c.tracks, c.path, o));
+    EXPECT_TRUE(SameEdges(a.walk, b.walk)) << "seed " << c.seed;
+    EXPECT_DOUBLE_EQ(a.total_error_m2, b.total_error_m2) << "seed " << c.seed;
+    with_beam += a.expansions;
+    without += b.expansions;
+    ++compared;
+  });
+  std::printf("[search] beam priming: %lld expansions against %lld without\n",
+              static_cast<long long>(with_beam),
+              static_cast<long long>(without));
+  EXPECT_GE(compared, 10);
+  EXPECT_LT(with_beam, without);
+}
+
 // first_horizon_s bounds only the first step: with the same first horizon the
 // first chunk is the same walk found with the same expansions whatever the
 // horizon; a deeper first step costs more and the later steps differ.
