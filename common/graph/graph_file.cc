@@ -353,7 +353,7 @@ absl::Status WriteGraphFile(const std::string& path, const MotionGraph& graph) {
 
 absl::StatusOr<MotionGraph> ReadGraphFile(const std::string& path) {
   MG_ASSIGN_OR_RETURN(std::string bytes, ReadFile(path, kMaxPayload + 64));
-  return ParseGraph(bytes, BaseName(path));
+  return ParseGraph(bytes, path);
 }
 
 bool IsValidGraphName(absl::string_view name) {

@@ -4,6 +4,7 @@ add_executable(motiongraph
   build.cc
   import.cc
   inspect.cc
+  inspect_graph.cc
   main.cc
   merge.cc
   paths.cc

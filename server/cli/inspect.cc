@@ -6,9 +6,11 @@
 #include <vector>
 
 #include "absl/strings/str_format.h"
+#include "common/graph/graph_file.h"
 #include "common/io/mocap_loader.h"
 #include "common/motion/clip_stats.h"
 #include "server/cli/commands.h"
+#include "server/cli/inspect_graph.h"
 
 namespace motiongraph::cli {
 namespace {
@@ -51,6 +53,18 @@ int RunInspect(const InspectArgs& args) {
   }
   std::vector<std::string> paths = args.paths;
   if (paths.empty()) paths.push_back(MocapDataDirectory());
+  // Graph files are summarised as graphs; mixed with mocap, which is meant is
+  // unclear.
+  std::size_t graphs = 0;
+  for (const std::string& p : paths) graphs += IsGraphFilePath(p);
+  if (graphs == paths.size()) return InspectGraphFiles(paths, args.json);
+  if (graphs > 0) {
+    std::fprintf(stderr,
+                 "motiongraph inspect: give either mocap (ASF/AMC/BVH files "
+                 "or folders) or graph files (%s), not both\n",
+                 kGraphFileExtension);
+    return 2;
+  }
   absl::StatusOr<MocapCollection> loaded = LoadMocap(paths, options);
   if (!loaded.ok()) {
     std::fprintf(stderr, "motiongraph inspect: %s\n",
@@ -181,11 +195,13 @@ void RegisterInspect(CLI::App& app, Runner& run) {
   CLI::App* cmd = app.add_subcommand(
       "inspect",
       "Summarise skeletons and clips: joints, frames, fps, duration, root "
-      "travel, "
-      "bounding box, lowest foot height (all in metres, seconds)");
+      "travel, bounding box, lowest foot height (all in metres, seconds); "
+      "given .mgraph files, what each graph holds: skeleton, rate, size, "
+      "labels, frames kept per clip, how it was built");
   cmd->add_option(
       "paths", args->paths,
-      "ASF/AMC/BVH files or directories (default: $MOTIONGRAPH_DATA)");
+      "ASF/AMC/BVH files or directories (default: $MOTIONGRAPH_DATA), or "
+      "graph files (.mgraph)");
   cmd->add_option("--amc-fps", args->amc_fps,
                   "Frame rate of AMC files (they do not store it)")
       ->capture_default_str();

@@ -107,6 +107,47 @@ class CliTest(unittest.TestCase):
         self.assertEqual(r.returncode, 2, r.stderr)
         self.assertIn("write .bvh to read it back", r.stderr)
 
+    def test_inspect_summarises_a_graph_file(self):
+        # The class's graph: six walks at 30 Hz, unmirrored, automatic labels.
+        r = run("inspect", GRAPH)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertRegex(r.stdout, r"graph \S+cli-walks.mgraph: skeleton '16' "
+                         r"\(\d+ joints\), 30 Hz, 6 clip\(s\)")
+        self.assertRegex(r.stdout, r"[0-9.]+% of the frames kept, 0 clip\(s\) "
+                         r"dropped whole")
+        self.assertIn("threshold: rms 0.08", r.stdout)
+        rows = re.findall(r"^(16_1[1-6]) +\S* +(\d+) +(\d+) ", r.stdout,
+                          re.MULTILINE)
+        self.assertEqual([name for name, _, _ in rows],
+                         ["16_1%d" % i for i in range(1, 7)])
+        for _, frames, kept in rows:
+            self.assertLess(0, int(kept))
+            self.assertLessEqual(int(kept), int(frames))
+        j = run("inspect", GRAPH, "--json")
+        self.assertEqual(j.returncode, 0, j.stderr)
+        g = json.loads(j.stdout)["graphs"][0]
+        self.assertEqual(g["frame_rate_hz"], 30)
+        self.assertEqual(len(g["clips"]), 6)
+        # The same numbers as the text, and what the summary line says.
+        self.assertEqual([(c["name"], str(c["frames"]), str(c["kept_frames"]))
+                          for c in g["clips"]], rows)
+        self.assertAlmostEqual(
+            g["frames_kept_fraction"],
+            sum(c["kept_frames"] for c in g["clips"]) / g["database_frames"])
+        self.assertLessEqual(g["transition_rms_m"]["max"], 0.08 + 1e-9)
+        self.assertNotIn("", g["labels"])
+        # Mocap and graphs together is ambiguous; a file that is no graph is
+        # named in full.
+        r = run("inspect", GRAPH, os.path.join(DATA, "16"))
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("not both", r.stderr)
+        bad = os.path.join(WORK, "not-a-graph.mgraph")
+        with open(bad, "w") as f:
+            f.write("hello\n")
+        r = run("inspect", bad)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn(bad + ": not a motiongraph graph file", r.stderr)
+
     def test_a_path_longer_than_a_server_takes_gets_a_units_warning(self):
         # From a server's default limit (200 m) on: a drawing in centimetres
         # (583 m of motion came from a 5 m drawing without a word).
