@@ -4,18 +4,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/base/order_statistics.h"
+
 namespace motiongraph {
 namespace {
 
 constexpr double kGravity = 9.81;  // m/s²
-
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  const std::size_t i = static_cast<std::size_t>(
-      std::lround(p * static_cast<double>(v.size() - 1)));
-  std::nth_element(v.begin(), v.begin() + i, v.end());
-  return v[i];
-}
 
 int Frames(double seconds, double fps) {
   return std::max(1, static_cast<int>(std::lround(seconds * fps)));
@@ -36,9 +30,9 @@ ClipMotionSummary SummarizeClipMotion(const Clip& clip, double leg_length_m,
     speed.push_back(std::hypot(d.x, d.z) / dt);
     rise.push_back(d.y / dt);
   }
-  s.median_speed_mps = Percentile(speed, 0.5);
-  s.fast_speed_mps = Percentile(speed, 0.9);
-  s.rise_mps = Percentile(rise, 1.0);
+  s.median_speed_mps = Quantile(speed, 0.5);
+  s.fast_speed_mps = Quantile(speed, 0.9);
+  s.rise_mps = Quantile(rise, 1.0);
   // Travel direction over half-second steps (shorter ones see the sway of
   // each stride), its change between consecutive steps.
   const int half = Frames(0.5, fps);

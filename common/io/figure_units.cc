@@ -9,6 +9,7 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_format.h"
+#include "common/base/order_statistics.h"
 #include "common/motion/clip_stats.h"
 #include "common/motion/kinematics.h"
 
@@ -19,14 +20,6 @@ namespace {
 // hip joint at 0.50–0.55 of the stature; the root of mocap skeletons sits a
 // little above it).
 constexpr double kPelvisShareOfStature = 0.55;
-
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  const std::size_t i = static_cast<std::size_t>(
-      std::lround(p * static_cast<double>(v.size() - 1)));
-  std::nth_element(v.begin(), v.begin() + i, v.end());
-  return v[i];
-}
 
 struct Unit {
   double metres_per_unit;
@@ -87,11 +80,11 @@ FigureSize MeasureFigure(const Skeleton& skeleton, const Clip& clip,
     root_height.push_back(pos[0].y - lowest_foot);
     floor.push_back(lowest_foot);
   }
-  out.extent_y = Percentile(extent_y, 0.9);
-  out.extent_horizontal = Percentile(extent_h, 0.9);
+  out.extent_y = Quantile(extent_y, 0.9);
+  out.extent_horizontal = Quantile(extent_h, 0.9);
   out.stature = std::max(out.extent_y,
-                         Percentile(root_height, 0.9) / kPelvisShareOfStature);
-  out.floor = Percentile(floor, 0.05);
+                         Quantile(root_height, 0.9) / kPelvisShareOfStature);
+  out.floor = Quantile(floor, 0.05);
   return out;
 }
 

@@ -10,23 +10,15 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "common/base/file_io.h"
+#include "common/base/order_statistics.h"
 #include "common/motion/foot_contacts.h"
 #include "common/motion/kinematics.h"
 
 namespace motiongraph {
 namespace {
 
-// The value of rank `rank` (0-based, below v.size()) in sorted order.
-double AtRank(std::vector<double> v, std::size_t rank) {
-  std::nth_element(v.begin(), v.begin() + rank, v.end());
-  return v[rank];
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const std::size_t middle = v.size() / 2;
-  return AtRank(std::move(v), middle);
-}
+// The upper median (rank n / 2).
+double Median(std::vector<double> v) { return ValueAtRank(v, v.size() / 2); }
 
 // Reports the jumps of every clip and, if asked, replaces it by its pieces.
 // The lines go to the collection and to the (first piece of the) clip.
@@ -241,7 +233,7 @@ GaitSpeed MeasureGaitSpeed(const Skeleton& skeleton, const Clip& clip) {
   const auto floor_of = [&](int j) {
     std::vector<double> h(n);
     for (int f = 0; f < n; ++f) h[f] = height(f, j);
-    return AtRank(std::move(h), n / 20);
+    return ValueAtRank(h, n / 20);
   };
   // Strides, and frames with no ankle or toe near its floor (flight).
   int strides = 0;
@@ -279,7 +271,7 @@ GaitSpeed MeasureGaitSpeed(const Skeleton& skeleton, const Clip& clip) {
                      clip.root_positions[f - step].y) /
                    (dt * dt * kGravityMps2));
   }
-  if (!fall.empty()) out.fall_g = AtRank(fall, fall.size() * 95 / 100);
+  if (!fall.empty()) out.fall_g = ValueAtRank(fall, fall.size() * 95 / 100);
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "common/base/order_statistics.h"
 #include "common/motion/kinematics.h"
 
 namespace motiongraph {
@@ -97,8 +98,7 @@ void DetectPointContacts(std::span<const glm::vec3> p, double rate_hz,
   for (int f = 0; f < n; ++f) heights[f] = p[f].y;
   const int rank = std::clamp(
       static_cast<int>(std::floor(o.floor_percentile * (n - 1))), 0, n - 1);
-  std::nth_element(heights.begin(), heights.begin() + rank, heights.end());
-  const double floor_y = heights[rank];
+  const double floor_y = ValueAtRank(heights, rank);
   const bool ankle = kind == ContactKind::kAnkle;
   const double enter_h = ankle ? o.ankle_enter_height_m : o.toe_enter_height_m;
   const double exit_h = ankle ? o.ankle_exit_height_m : o.toe_exit_height_m;

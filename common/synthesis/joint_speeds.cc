@@ -5,17 +5,15 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 
+#include "common/base/order_statistics.h"
+
 namespace motiongraph {
 namespace {
 
-// The p-th percentile (p in [0, 1]) of `v`, reordering it; 0 when empty.
+// The p-th percentile (p in [0, 1]) of `v`, reordering it: rank floor(p n).
 float Percentile(std::vector<float>& v, double p) {
-  if (v.empty()) return 0.0f;
-  const std::size_t rank =
-      std::min(v.size() - 1,
-               static_cast<std::size_t>(p * static_cast<double>(v.size())));
-  std::nth_element(v.begin(), v.begin() + rank, v.end());
-  return v[rank];
+  return ValueAtRank(
+      v, static_cast<std::size_t>(p * static_cast<double>(v.size())));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/base/json.h"
+#include "common/base/order_statistics.h"
 #include "common/graph/transition.h"
 #include "common/motion/clip_stats.h"
 #include "common/motion/kinematics.h"
@@ -243,10 +244,7 @@ void AddFootNumbers(const MotionGraph& g, const FootContacts& fc,
 }
 
 double Percentile99(std::vector<float>& v) {
-  if (v.empty()) return 0;
-  const std::size_t rank = std::min(v.size() - 1, v.size() * 99 / 100);
-  std::nth_element(v.begin(), v.begin() + rank, v.end());
-  return v[rank];
+  return ValueAtRank(v, v.size() * 99 / 100);
 }
 
 // Rotation speeds against the source, and velocity jumps at transitions.

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/base/order_statistics.h"
 #include "common/motion/kinematics.h"
 #include "common/motion/rotation.h"
 
@@ -50,14 +51,6 @@ double RotationAngle(const glm::dquat& q) {
 }
 
 }  // namespace
-
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t rank = static_cast<std::size_t>(
-      std::ceil(p / 100.0 * static_cast<double>(v.size())));
-  return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
-}
 
 std::vector<TurnResponse> TurnResponses(const SteeringSession& s,
                                         double threshold_rad,

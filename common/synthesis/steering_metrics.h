@@ -31,6 +31,7 @@
 
 #include <vector>
 
+#include "common/base/order_statistics.h"  // Percentile, for its users
 #include "common/motion/clip.h"
 #include "common/synthesis/steering.h"
 
@@ -88,9 +89,6 @@ struct SteerContinuity {
 // `motion` holds the session's frames [0, session.num_frames()).
 SteerContinuity MeasureContinuity(const SteeringSession& session,
                                   const Clip& motion);
-
-// p-th percentile (0-100, nearest rank) of `values` (copied).
-double Percentile(std::vector<double> values, double p);
 
 }  // namespace motiongraph
 

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "absl/strings/match.h"
+#include "common/base/order_statistics.h"
 #include "common/graph/graph_file.h"
 #include "common/synthesis/path_io.h"
 #include "common/synthesis/path_search.h"
@@ -38,14 +39,6 @@ namespace motiongraph::testing {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t rank = static_cast<std::size_t>(
-      std::ceil(p / 100.0 * static_cast<double>(v.size())));
-  return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
-}
 
 struct Timing {
   std::vector<double> ttff_s, total_s;

@@ -26,6 +26,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/base/order_statistics.h"
 #include "tests/server/server_process.h"
 #include "tests/server/steer_client.h"
 #include "tests/util/test_util.h"
@@ -57,14 +58,6 @@ std::string LoadAverage() {
   std::string a, b, c;
   in >> a >> b >> c;
   return a + " " + b + " " + c;
-}
-
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t rank = static_cast<std::size_t>(
-      std::ceil(p / 100.0 * static_cast<double>(v.size())));
-  return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
 }
 
 SteerScript Timeline(unsigned seed, double seconds, double lead_s,

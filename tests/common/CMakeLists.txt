@@ -11,6 +11,7 @@ endfunction()
 
 motiongraph_common_test(common_base_test
   base/json_test.cc
+  base/order_statistics_test.cc
   base/text_scanner_test.cc
 )
 motiongraph_common_test(common_motion_test
