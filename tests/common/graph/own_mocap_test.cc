@@ -144,6 +144,42 @@ TEST(OwnMocapTest, AmcTakesAtHalfTheRateReadAsCmuSayWhichRateToGive) {
   EXPECT_EQ(warning(real), "");
 }
 
+// The rate check judges only clips that move for at least half a second:
+// shorter ones say too little about a gait. Three fast walks cut to 40 frames
+// (a third of a second read at 120 Hz) get no warning, and beside one whole
+// fast walk they are not counted ("1 of 1 clips", not "1 of 4").
+TEST(OwnMocapTest, TheRateCheckJudgesOnlyClipsThatMoveLongEnough) {
+  const std::string dir = testing::MakeTempDir("own_amc60_short");
+  testing::CopyAs(testing::DataPath("16/16.asf"), dir + "/16.asf");
+  const std::vector<std::string> takes = {"16_15", "16_17", "16_21", "16_22"};
+  for (std::size_t i = 0; i < takes.size(); ++i) {
+    absl::StatusOr<std::string> text =
+        ReadFile(testing::DataPath("16/" + takes[i] + ".amc"));
+    ASSERT_TRUE(text.ok()) << text.status();
+    std::string half = testing::AmcAtHalfRate(*text);
+    if (i > 0) half = testing::AmcFirstFrames(half, 40);
+    testing::WriteText(dir + "/" + takes[i] + ".amc", half);
+  }
+  const auto rate_warning = [](const MocapCollection& m) -> std::string {
+    for (const std::string& w : m.warnings) {
+      if (absl::StrContains(w, "--amc-fps")) return w;
+    }
+    return "";
+  };
+  MocapLoadOptions o;
+  o.clip_glob = "16_17,16_21,16_22";
+  ASSERT_OK_AND_ASSIGN(MocapCollection short_only,
+                       LoadMocap(std::vector<std::string>{dir}, o));
+  ASSERT_EQ(short_only.clips.size(), 3u);
+  EXPECT_EQ(short_only.clips[0].clip.num_frames(), 40);
+  EXPECT_EQ(rate_warning(short_only), "");
+  o.clip_glob.clear();
+  ASSERT_OK_AND_ASSIGN(MocapCollection mixed,
+                       LoadMocap(std::vector<std::string>{dir}, o));
+  ASSERT_EQ(mixed.clips.size(), 4u);
+  EXPECT_THAT(rate_warning(mixed), ::testing::HasSubstr("1 of 1 clips"));
+}
+
 TEST(OwnMocapTest, AViconFolderWithTwoSubjectsNamesThemAndBuildsEither) {
   const std::string dir = testing::MakeViconCorpus(
       testing::MakeTempDir("own_vicon"), {"15", "16", "17", "21"});

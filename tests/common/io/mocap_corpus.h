@@ -105,6 +105,18 @@ inline std::string AmcAtHalfRate(const std::string& text) {
   return absl::StrJoin(out, "\n");
 }
 
+// The text of an AMC cut after its frame `frames` (the header kept).
+inline std::string AmcFirstFrames(const std::string& text, int frames) {
+  std::vector<std::string> lines = absl::StrSplit(text, '\n');
+  std::vector<std::string> out;
+  for (const std::string& line : lines) {
+    int number = 0;
+    if (absl::SimpleAtoi(line, &number) && number > frames) break;
+    out.push_back(line);
+  }
+  return absl::StrJoin(out, "\n");
+}
+
 // A Vicon-style folder with two skeletons: subject 16 as "Justin.ASF" with
 // takes "Justin.Walk<trial>.AMC" for the `walks` trials, and subject 14 as
 // "rory.asf" with "Rory.Sit<trial>.amc" (case mixed on purpose).
