@@ -42,7 +42,14 @@ void GraphSummaryToProto(const LoadedGraph& lg,
   out->set_nodes(static_cast<int>(g.nodes().size()));
   out->set_edges(static_cast<int>(g.edges().size()));
   out->set_transitions(static_cast<int>(g.transitions().size()));
-  for (const std::string& label : g.labels()) out->add_labels(label);
+  // The kinds a request may ask for: labels some clip carries, not the
+  // unlabelled clips' empty one (which the graph lists even when every clip
+  // has a label, and which requests refuse).
+  std::vector<std::uint8_t> carried(g.labels().size(), 0);
+  for (const GraphClip& c : g.clips()) carried[c.label] = 1;
+  for (std::size_t i = 0; i < g.labels().size(); ++i) {
+    if (carried[i] && !g.labels()[i].empty()) out->add_labels(g.labels()[i]);
+  }
   out->set_frames_kept_fraction(g.FractionOfFramesKept());
   out->set_window_s(g.window_frames() / g.frame_rate_hz());
   out->set_build_info(g.build_info());
@@ -71,6 +78,7 @@ void MetricsToProto(const SynthesisMetrics& m, motiongraph::v1::Metrics* out) {
   out->set_max_cross_track_m(m.max_cross_track_m);
   out->set_max_path_miss_m(m.max_path_miss_m);
   out->set_follow_tolerance_m(m.follow_tolerance_m);
+  out->set_label_mismatch_frames(m.label_mismatch_frames);
   out->set_planted_drift_m_s(m.planted_drift_m_s);
   out->set_max_planted_speed_m_s(m.max_planted_speed_m_s);
   out->set_contact_frames(m.contact_joint_frames);

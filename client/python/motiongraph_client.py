@@ -7,7 +7,7 @@ Runs with Debian's python3-grpcio and python3-protobuf (use /usr/bin/python3):
   /usr/bin/python3 client/python/motiongraph_client.py --server 127.0.0.1:50051 \\
       circle --radius 1.41 --out circle.bvh
 
-Verbs: list, skeleton, circle, random, steer, stats, health. A synthesis is written as
+Verbs: list, skeleton, circle, path, random, steer, stats, health. A synthesis is written as
 BVH (centimetres, channels Zrotation Xrotation Yrotation = Rz*Rx*Ry, as the C++
 BVH reader and writer use), or JSON when the output ends in .json.
 
@@ -442,6 +442,10 @@ def report(header, frames, summary, timing):
         print("  fastest joint %.2fx its fastest in the source (above 1: a pop); "
               "rotation speed up to %.2fx the source p99"
               % (m.max_rotation_speed_over_source_max, m.max_rotation_speed_ratio))
+    if m.label_mismatch_frames > 0:
+        print("  labels: %d of %d frames played another kind of motion than the path asks "
+              "for there (the walk could not reach that kind from where it was)"
+              % (m.label_mismatch_frames, len(frames)))
     name = outcome_name(summary)
     line = "  outcome: %s" % name[len("OUTCOME_"):].lower()
     if name not in FOLLOWED:

@@ -154,22 +154,88 @@ std::vector<std::uint8_t> LargestComponentEdges(
   return allowed;
 }
 
+// Whether both clips of `e` carry a label `label_ok` admits (a segment has
+// one clip; a transition leaves one and enters another).
+bool Labelled(const MotionGraph& g, const std::vector<std::uint8_t>& label_ok,
+              const GraphEdge& e) {
+  auto clip_ok = [&](int clip) { return label_ok[g.clips()[clip].label] != 0; };
+  return clip_ok(e.clip) &&
+         (e.kind != EdgeKind::kTransition || clip_ok(g.nodes()[e.from].clip));
+}
+
+// The locomotion core within `allowed` (empty: every edge): the largest
+// strongly connected component of the edges between moving nodes.
+std::vector<std::uint8_t> LocomotionCore(
+    const MotionGraph& g, const std::vector<std::uint8_t>& moving,
+    const std::vector<std::uint8_t>& allowed) {
+  return LargestComponentEdges(g, [&](const GraphEdge& e) {
+    const int id = static_cast<int>(&e - g.edges().data());
+    return (allowed.empty() || allowed[id]) && moving[e.from] && moving[e.to];
+  });
+}
+
+// With path labels ("walk here, run there") and no SearchOptions::labels: the
+// graph-wide core, the core of each kind asked for, and the edges between
+// them. On subject 16 the graph-wide core is the walks (its runs are entered
+// from walks but never left back into them), so without this a stretch asking
+// to run was walked with every frame a mismatch. Each core is strongly
+// connected and an edge between cores enters another, so every walk can still
+// go on forever; a path asking for a kind it cannot get back from pays the
+// mismatches (SearchResult::label_mismatch_frames).
+std::vector<std::uint8_t> AddPathLabelCores(
+    const MotionGraph& g, const SearchOptions& o,
+    const std::vector<std::uint8_t>& moving, std::vector<std::uint8_t> core) {
+  std::vector<std::string> kinds;
+  for (const PathLabel& l : o.path_labels) {
+    if (std::find(kinds.begin(), kinds.end(), l.label) == kinds.end())
+      kinds.push_back(l.label);
+  }
+  // Per node: which core holds it (-1: none), the graph-wide one first.
+  std::vector<int> member(g.nodes().size(), -1);
+  auto add = [&](const std::vector<std::uint8_t>& edges, int id) {
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+      if (!edges[e]) continue;
+      core[e] = 1;
+      for (int n : {g.edges()[e].from, g.edges()[e].to})
+        if (member[n] < 0) member[n] = id;
+    }
+  };
+  std::vector<std::uint8_t> whole = core;
+  add(whole, 0);
+  for (std::size_t k = 0; k < kinds.size(); ++k) {
+    absl::StatusOr<std::vector<std::uint8_t>> label_ok =
+        WantedLabels(g, {kinds[k]});
+    if (!label_ok.ok()) continue;  // PlanLabels names it.
+    std::vector<std::uint8_t> labelled(g.edges().size(), 0);
+    for (std::size_t e = 0; e < labelled.size(); ++e)
+      labelled[e] = Labelled(g, *label_ok, g.edges()[e]);
+    add(LocomotionCore(g, moving, labelled), static_cast<int>(k) + 1);
+  }
+  // The edges from one core into another.
+  for (std::size_t e = 0; e < core.size(); ++e) {
+    const GraphEdge& edge = g.edges()[e];
+    if (!core[e] && member[edge.from] >= 0 && member[edge.to] >= 0 &&
+        moving[edge.from] && moving[edge.to])
+      core[e] = 1;
+  }
+
+  return core;
+}
+
 // The edges a walk may use, one flag per edge: with labels, both clips of the
 // edge carry one of them (Kovar's per-label pruning); then, of those, the
 // locomotion core (SearchOptions::min_locomotion_speed_m_s) — each time the
-// largest strongly connected component, so any walk can go on forever.
+// largest strongly connected component, so any walk can go on forever. With
+// path labels and no labels, also the cores of the kinds they ask for
+// (AddPathLabelCores).
 absl::StatusOr<std::vector<std::uint8_t>> UsableEdges(const MotionGraph& g,
                                                       const SearchOptions& o) {
   MG_ASSIGN_OR_RETURN(const std::vector<std::uint8_t> label_ok,
                       WantedLabels(g, o.labels));
-  auto clip_ok = [&](int clip) { return label_ok[g.clips()[clip].label] != 0; };
-  auto labelled = [&](const GraphEdge& e) {
-    return clip_ok(e.clip) &&
-           (e.kind != EdgeKind::kTransition || clip_ok(g.nodes()[e.from].clip));
-  };
   std::vector<std::uint8_t> allowed;
   if (!o.labels.empty()) {
-    allowed = LargestComponentEdges(g, labelled);
+    allowed = LargestComponentEdges(
+        g, [&](const GraphEdge& e) { return Labelled(g, label_ok, e); });
     if (allowed.empty()) {
       return absl::FailedPreconditionError(
           absl::StrCat("no cycle of motion uses only the labels ",
@@ -178,14 +244,12 @@ absl::StatusOr<std::vector<std::uint8_t>> UsableEdges(const MotionGraph& g,
   }
   const std::vector<std::uint8_t> moving =
       LocomotionNodes(g, o.min_locomotion_speed_m_s);
-  std::vector<std::uint8_t> core =
-      LargestComponentEdges(g, [&](const GraphEdge& e) {
-        const int id = static_cast<int>(&e - g.edges().data());
-        return (allowed.empty() || allowed[id]) && moving[e.from] &&
-               moving[e.to];
-      });
+  std::vector<std::uint8_t> core = LocomotionCore(g, moving, allowed);
   // No locomotion (or none within the labels): use what the labels allow.
-  return core.empty() ? allowed : core;
+  if (core.empty()) return allowed;
+  if (o.labels.empty() && !o.path_labels.empty())
+    return AddPathLabelCores(g, o, moving, std::move(core));
+  return core;
 }
 
 // The walk starts on a clip segment (not inside a blend), at any node.

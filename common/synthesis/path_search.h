@@ -138,10 +138,12 @@ struct SearchOptions {
   // (a transition counts by the clip it enters) adds label_mismatch_m2 to the
   // horizon objective. Stretches are arcs of the drawn path, carried over to
   // the path followed by nearest points. InvalidArgument for a label the graph
-  // does not have or a stretch that is empty or off the drawn path. Kinds the
-  // locomotion core cannot reach stay unserved (SearchResult::
+  // does not have or a stretch that is empty or off the drawn path. Without
+  // `labels`, the walk may use each asked-for kind's own locomotion core
+  // besides the graph-wide one, and the edges between them; a kind the walk
+  // cannot reach from where it is stays unserved (SearchResult::
   // label_mismatch_frames says how much): subject 16's walks and runs, for
-  // one, never blend both ways.
+  // one, never blend either way.
   std::vector<PathLabel> path_labels;
   // [0, 100] m². The default, (0.3 m)², prefers being 30 cm off the path to
   // playing the wrong kind of motion. The errors reported stay Kovar's.

@@ -127,6 +127,14 @@ void PrintMetrics(const SynthesisMetrics& m, const Skeleton& skeleton,
         m.cpu_s, 1000 * m.cpu_s_per_motion_s, 1000 * m.first_chunk_cpu_s,
         m.expansions);
   }
+  if (m.label_mismatch_frames > 0) {
+    std::printf(
+        "  labels: %d of %d frames played another kind of motion than the "
+        "path asks for there (the walk could not reach that kind from where "
+        "it was: `motiongraph inspect` on the graph lists each kind's "
+        "clips)\n",
+        m.label_mismatch_frames, m.frames);
+  }
   std::printf("  outcome: %s\n", OutcomeLine(m).c_str());
 }
 

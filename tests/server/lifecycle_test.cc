@@ -147,8 +147,9 @@ TEST_F(LifecycleTest, DefaultsBuildWalkRunIntoTheXdgCacheAndReuseIt) {
     // Walks and runs, no stops, each also mirrored (the default).
     EXPECT_EQ(list.graphs(0).clips(), 90);
     // Pruned per label: the runs stay (unlabelled, only the walks' part did).
+    // The kinds a request may ask for (not the unlabelled clips' "").
     EXPECT_THAT(list.graphs(0).labels(),
-                ::testing::UnorderedElementsAre("", "walk", "run"));
+                ::testing::UnorderedElementsAre("walk", "run"));
     EXPECT_GT(list.graphs(0).frames_kept_fraction(), 0.6);
     EXPECT_DOUBLE_EQ(list.graphs(0).frame_rate_hz(), 30);
     (*s)->Signal(SIGINT);

@@ -149,6 +149,21 @@ TEST_F(ScriptedClientTest, PythonClientFollowsAPathFileOfYourOwn) {
   const CommandResult labelled = Python("path " + dir.File("walk-run.csv"));
   EXPECT_EQ(labelled.exit_code, 0) << labelled.output;
   EXPECT_THAT(labelled.output, ::testing::HasSubstr("outcome: reached_end"));
+  // A run asked for is run (it was walked, every frame a mismatch: walk-run's
+  // walks never blend into its runs); walk then run cannot be, and the
+  // frames it could not serve arrive in the summary and are printed.
+  ASSERT_OK(
+      WriteFileAtomically(dir.File("run.csv"), "x,z,label\n0,0\n0,10,run\n"));
+  const CommandResult run = Python("path " + dir.File("run.csv"));
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, ::testing::HasSubstr("outcome: reached_end"));
+  EXPECT_THAT(run.output, ::testing::Not(::testing::HasSubstr("labels: ")));
+  ASSERT_OK(WriteFileAtomically(dir.File("then-run.csv"),
+                                "x,z,label\n0,0\n0,3,walk\n0,6,run\n"));
+  const CommandResult then_run = Python("path " + dir.File("then-run.csv"));
+  EXPECT_THAT(then_run.output,
+              ::testing::ContainsRegex("labels: [1-9][0-9]* of [0-9]+ frames "
+                                       "played another kind"));
   ASSERT_OK(WriteFileAtomically(dir.File("swim.csv"),
                                 "x,z,label\n0,0\n0,3,walk\n0,6,swim\n"));
   const CommandResult swim = Python("path " + dir.File("swim.csv"));

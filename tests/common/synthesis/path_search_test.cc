@@ -642,6 +642,37 @@ TEST(PathSearchLabelsTest, PathLabelsAreServedAndTheSearchStaysExact) {
                 absl::StatusCode::kInvalidArgument, "label_mismatch_m2 -1");
 }
 
+// A path asking to run is run on a graph whose walks and runs never blend
+// (walks and runs of subject 16, as in the server's `walk-run`): the walks'
+// core alone held every walk, and a newcomer's run stretches were walked with
+// every frame a mismatch. Asked to run all the way, every frame is a run's,
+// at a run's speed.
+TEST(PathSearchLabelsTest, ARunIsRunWhereTheWalksNeverBlendIntoRuns) {
+  ASSERT_OK_AND_ASSIGN(
+      GraphSources src,
+      testing::Subject16("16_1[5-9],16_2[0-2],16_3[5-9],16_4[0-2]", 30.0));
+  std::vector<std::string> labels;
+  for (const Clip& c : src.db->clips())
+    labels.push_back(c.name >= "16_35" ? "run" : "walk");
+  GraphBuildOptions b;
+  b.accept = AcceptRule::kAuto;
+  ASSERT_OK_AND_ASSIGN(BuiltGraph built, BuildMotionGraph(*src.db, labels, b));
+  const MotionGraph& g = built.graph;
+  const EdgeTracks tracks = EdgeTracks::Build(g);
+  ASSERT_OK_AND_ASSIGN(Path path, Path::FromPolyline(LinePath(20.0), 0.01));
+  SearchOptions o;
+  o.path_labels = {PathLabel{0.0, 20.0, "run"}};
+  ASSERT_OK_AND_ASSIGN(SearchResult r, SearchPath(g, tracks, path, o));
+  EXPECT_TRUE(r.halted);
+  EXPECT_EQ(r.label_mismatch_frames, 0);
+  const double speed = 20.0 / (r.num_frames / g.frame_rate_hz());
+  EXPECT_GT(speed, 2.5) << "m/s over the line";
+  int runs = 0;
+  for (const PlacedEdge& pe : r.walk.edges)
+    runs += g.labels()[g.clips()[g.edges()[pe.edge].clip].label] == "run";
+  EXPECT_EQ(runs, static_cast<int>(r.walk.edges.size()));
+}
+
 TEST(PathSearchLabelsTest, LabelsKeepTheWalkToThoseClips) {
   ASSERT_OK_AND_ASSIGN(
       GraphSources src,
