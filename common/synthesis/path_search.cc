@@ -12,6 +12,7 @@
 #include <queue>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "common/base/status_macros.h"
 #include "common/graph/scc.h"
@@ -651,6 +652,16 @@ absl::StatusOr<SearchResult> SearchPath(
   if (g.edges().empty())
     return absl::FailedPreconditionError("the graph has no edges");
   if (absl::Status s = ValidateOptions(o); !s.ok()) return s;
+  // Its start within the halt radius of its end, a path would be "reached"
+  // a few frames in: say so rather than report success (a newcomer's path in
+  // kilometres came back REACHED_END with 3 frames).
+  if (drawn.length_m() < o.halt_radius_m) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "path is %.3g m long, shorter than halt_radius_m (%.3g m): the walk "
+        "would end where it starts; draw a longer path (are its points in "
+        "another unit, e.g. kilometres?)",
+        drawn.length_m(), o.halt_radius_m));
+  }
   const double cpu0 = ThreadCpuSeconds();
   Commitment c;
   c.result.followed_path = WalkablePath(drawn, o.min_turn_radius_m);

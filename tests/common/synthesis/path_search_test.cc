@@ -384,6 +384,15 @@ TEST(PathSearchTest, RejectsBadOptions) {
   o.halt_radius_m = -1;
   EXPECT_STATUS(SearchPath(built.graph, tracks, path, o),
                 absl::StatusCode::kInvalidArgument, "halt_radius_m");
+  // A path shorter than the halt radius would be "reached" where it starts
+  // (a path in kilometres); as long as the radius it is walked.
+  o = {};
+  ASSERT_OK_AND_ASSIGN(Path tiny, Path::FromPolyline(LinePath(0.05), 0.01));
+  EXPECT_STATUS(SearchPath(built.graph, tracks, tiny, o),
+                absl::StatusCode::kInvalidArgument,
+                "path is 0.05 m long, shorter than halt_radius_m (0.3 m)");
+  o.halt_radius_m = 0.05;
+  EXPECT_OK(SearchPath(built.graph, tracks, tiny, o).status());
   o = {};
   o.cost_to_go_s = -0.5;
   EXPECT_STATUS(SearchPath(built.graph, tracks, path, o),
