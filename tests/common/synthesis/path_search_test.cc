@@ -161,62 +161,68 @@ TEST(PathSearchTest, EqualsExhaustiveSearchWhereTheFirstHorizonHalts) {
                                 "be exercised";
 }
 
+// Expansions over the random cases of `seed` with the search `o` and with
+// `off` applied to it (an exact pruning aid turned off), expecting the same
+// walk and error in every case and, with `each_fewer`, no more expansions
+// with the aid in any. Counts the cases in `compared`.
+struct Expansions {
+  std::int64_t with = 0, without = 0;
+  int compared = 0;
+};
+Expansions SameWalksWithAndWithout(std::uint32_t seed, const SearchOptions& o,
+                                   void (*off)(SearchOptions&),
+                                   bool each_fewer) {
+  Expansions out;
+  ForEachRandomCase(seed, 2, [&](const RandomCase& c) {
+    ASSERT_OK_AND_ASSIGN(SearchResult a,
+                         SearchPath(c.graph, c.tracks, c.path, o));
+    SearchOptions without = o;
+    off(without);
+    ASSERT_OK_AND_ASSIGN(SearchResult b,
+                         SearchPath(c.graph, c.tracks, c.path, without));
+    EXPECT_TRUE(SameEdges(a.walk, b.walk)) << "seed " << c.seed;
+    EXPECT_DOUBLE_EQ(a.total_error_m2, b.total_error_m2) << "seed " << c.seed;
+    if (each_fewer) EXPECT_LE(a.expansions, b.expansions) << "seed " << c.seed;
+    out.with += a.expansions;
+    out.without += b.expansions;
+    ++out.compared;
+  });
+  return out;
+}
+
 // The lower bound prunes (fewer expansions over the random cases) and never
 // changes the walk found. It must prune more than half: the bound from the
 // path's shape does (0.37 of the expansions without a bound); the weaker
 // d − 2·M_k alone left 0.77.
 TEST(PathSearchTest, LowerBoundPrunesWithoutChangingTheWalk) {
-  std::int64_t with_bound = 0, without = 0;
-  ForEachRandomCase(23, 2, [&](const RandomCase& c) {
-    SearchOptions o;
-    o.horizon_s = 1.5;
-    o.max_motion_s = 8;
-    o.cost_to_go_s = 0.5;
-    ASSERT_OK_AND_ASSIGN(SearchResult a,
-                         SearchPath(c.graph, c.tracks, c.path, o));
-    o.lower_bound = false;
-    ASSERT_OK_AND_ASSIGN(SearchResult b,
-                         SearchPath(c.graph, c.tracks, c.path, o));
-    EXPECT_TRUE(SameEdges(a.walk, b.walk)) << "seed " << c.seed;
-    EXPECT_DOUBLE_EQ(a.total_error_m2, b.total_error_m2) << "seed " << c.seed;
-    EXPECT_LE(a.expansions, b.expansions) << "seed " << c.seed;
-    with_bound += a.expansions;
-    without += b.expansions;
-  });
+  SearchOptions o;
+  o.horizon_s = 1.5;
+  o.max_motion_s = 8;
+  o.cost_to_go_s = 0.5;
+  const Expansions e = SameWalksWithAndWithout(
+      23, o, [](SearchOptions& x) { x.lower_bound = false; }, true);
   std::printf("[search] lower bound: %lld expansions against %lld without\n",
-              static_cast<long long>(with_bound),
-              static_cast<long long>(without));
-  EXPECT_LT(with_bound, without / 2);
+              static_cast<long long>(e.with),
+              static_cast<long long>(e.without));
+  EXPECT_LT(e.with, e.without / 2);
 }
 
 // The beam's incumbent never changes the walk found (it is only an upper
 // bound), and over these random cases the depth-first search expands less
 // with it.
 TEST(PathSearchTest, BeamPrimingKeepsTheWalk) {
-  std::int64_t with_beam = 0, without = 0;
-  int compared = 0;
-  ForEachRandomCase(41, 2, [&](const RandomCase& c) {
-    SearchOptions o;
-    o.horizon_s = 1.5;
-    o.first_horizon_s = 1.5;
-    o.max_motion_s = 8;
-    o.cost_to_go_s = 0.5;
-    ASSERT_OK_AND_ASSIGN(SearchResult a,
-                         SearchPath(c.graph, c.tracks, c.path, o));
-    o.beam_prime = false;
-    ASSERT_OK_AND_ASSIGN(SearchResult b,
-                         SearchPath(c.graph, c.tracks, c.path, o));
-    EXPECT_TRUE(SameEdges(a.walk, b.walk)) << "seed " << c.seed;
-    EXPECT_DOUBLE_EQ(a.total_error_m2, b.total_error_m2) << "seed " << c.seed;
-    with_beam += a.expansions;
-    without += b.expansions;
-    ++compared;
-  });
+  SearchOptions o;
+  o.horizon_s = 1.5;
+  o.first_horizon_s = 1.5;
+  o.max_motion_s = 8;
+  o.cost_to_go_s = 0.5;
+  const Expansions e = SameWalksWithAndWithout(
+      41, o, [](SearchOptions& x) { x.beam_prime = false; }, false);
   std::printf("[search] beam priming: %lld expansions against %lld without\n",
-              static_cast<long long>(with_beam),
-              static_cast<long long>(without));
-  EXPECT_GE(compared, 10);
-  EXPECT_LT(with_beam, without);
+              static_cast<long long>(e.with),
+              static_cast<long long>(e.without));
+  EXPECT_GE(e.compared, 10);
+  EXPECT_LT(e.with, e.without);
 }
 
 // first_horizon_s bounds only the first step: with the same first horizon the
