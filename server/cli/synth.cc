@@ -131,8 +131,8 @@ void PrintMetrics(const SynthesisMetrics& m, const Skeleton& skeleton,
     std::printf(
         "  labels: %d of %d frames played another kind of motion than the "
         "path asks for there (the walk could not reach that kind from where "
-        "it was: `motiongraph inspect` on the graph lists each kind's "
-        "clips)\n",
+        "it was: no transition leads there; a graph built with a higher "
+        "--threshold may have one)\n",
         m.label_mismatch_frames, m.frames);
   }
   std::printf("  outcome: %s\n", OutcomeLine(m).c_str());
