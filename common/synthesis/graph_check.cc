@@ -8,6 +8,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "common/synthesis/path_io.h"
+#include "common/synthesis/path_search.h"
 
 namespace motiongraph {
 namespace {
@@ -106,6 +107,19 @@ GraphCheck CheckGraphFollowing(const PreparedGraph& g,
         both ? "its clips hardly turn, or their turns do not connect"
              : "its turns that way are few or do not connect",
         absl::StrJoin(remedies, ", or ")));
+  }
+  // Kinds a path cannot ask for one after the other (path labels).
+  std::vector<std::string> apart;
+  for (const KindReach& k :
+       KindConnections(g.graph, search.min_locomotion_speed_m_s)) {
+    if (!k.reachable) apart.push_back(absl::StrCat(k.from, " to ", k.to));
+  }
+  if (!apart.empty()) {
+    check.warnings.push_back(absl::StrCat(
+        "no walk on this graph leads from ",
+        absl::StrJoin(apart, ", nor from "),
+        ": a path labelled one kind and then the other plays the first kind "
+        "on (each alone is served); loosen --threshold to connect them"));
   }
   return check;
 }

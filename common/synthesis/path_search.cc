@@ -175,10 +175,49 @@ std::vector<std::uint8_t> LocomotionCore(
   });
 }
 
+// The locomotion core of one kind (clips labelled `kind`); empty for none.
+std::vector<std::uint8_t> KindCore(const MotionGraph& g,
+                                   const std::vector<std::uint8_t>& moving,
+                                   const std::string& kind) {
+  absl::StatusOr<std::vector<std::uint8_t>> label_ok = WantedLabels(g, {kind});
+  if (!label_ok.ok()) return {};  // PlanLabels names it.
+  std::vector<std::uint8_t> labelled(g.edges().size(), 0);
+  for (std::size_t e = 0; e < labelled.size(); ++e)
+    labelled[e] = Labelled(g, *label_ok, g.edges()[e]);
+  return LocomotionCore(g, moving, labelled);
+}
+
+// The cores `core` (the graph-wide one) and `kinds` (each kind's, as flags per
+// edge, empty for none) joined, with every edge between moving nodes of two
+// of them: the edges a search with path labels may use.
+std::vector<std::uint8_t> JoinCores(
+    const MotionGraph& g, const std::vector<std::uint8_t>& moving,
+    std::vector<std::uint8_t> core,
+    const std::vector<std::vector<std::uint8_t>>& kinds) {
+  std::vector<std::uint8_t> in_core(g.nodes().size(), 0);
+  auto add = [&](const std::vector<std::uint8_t>& edges) {
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+      if (!edges[e]) continue;
+      core[e] = 1;
+      in_core[g.edges()[e].from] = in_core[g.edges()[e].to] = 1;
+    }
+  };
+  const std::vector<std::uint8_t> whole = core;
+  add(whole);
+  for (const std::vector<std::uint8_t>& k : kinds) add(k);
+  for (std::size_t e = 0; e < core.size(); ++e) {
+    const GraphEdge& edge = g.edges()[e];
+    if (in_core[edge.from] && in_core[edge.to] && moving[edge.from] &&
+        moving[edge.to])
+      core[e] = 1;
+  }
+  return core;
+}
+
 // With path labels ("walk here, run there") and no SearchOptions::labels: the
 // graph-wide core, the core of each kind asked for, and the edges between
-// them. On subject 16 the graph-wide core is the walks (its runs are entered
-// from walks but never left back into them), so without this a stretch asking
+// them. On `walk-run` the graph-wide core is the walks (no edge leads from
+// them into its runs, nor back), so without this a stretch asking
 // to run was walked with every frame a mismatch. Each core is strongly
 // connected and an edge between cores enters another, so every walk can still
 // go on forever; a path asking for a kind it cannot get back from pays the
@@ -191,36 +230,9 @@ std::vector<std::uint8_t> AddPathLabelCores(
     if (std::find(kinds.begin(), kinds.end(), l.label) == kinds.end())
       kinds.push_back(l.label);
   }
-  // Per node: which core holds it (-1: none), the graph-wide one first.
-  std::vector<int> member(g.nodes().size(), -1);
-  auto add = [&](const std::vector<std::uint8_t>& edges, int id) {
-    for (std::size_t e = 0; e < edges.size(); ++e) {
-      if (!edges[e]) continue;
-      core[e] = 1;
-      for (int n : {g.edges()[e].from, g.edges()[e].to})
-        if (member[n] < 0) member[n] = id;
-    }
-  };
-  std::vector<std::uint8_t> whole = core;
-  add(whole, 0);
-  for (std::size_t k = 0; k < kinds.size(); ++k) {
-    absl::StatusOr<std::vector<std::uint8_t>> label_ok =
-        WantedLabels(g, {kinds[k]});
-    if (!label_ok.ok()) continue;  // PlanLabels names it.
-    std::vector<std::uint8_t> labelled(g.edges().size(), 0);
-    for (std::size_t e = 0; e < labelled.size(); ++e)
-      labelled[e] = Labelled(g, *label_ok, g.edges()[e]);
-    add(LocomotionCore(g, moving, labelled), static_cast<int>(k) + 1);
-  }
-  // The edges from one core into another.
-  for (std::size_t e = 0; e < core.size(); ++e) {
-    const GraphEdge& edge = g.edges()[e];
-    if (!core[e] && member[edge.from] >= 0 && member[edge.to] >= 0 &&
-        moving[edge.from] && moving[edge.to])
-      core[e] = 1;
-  }
-
-  return core;
+  std::vector<std::vector<std::uint8_t>> cores;
+  for (const std::string& k : kinds) cores.push_back(KindCore(g, moving, k));
+  return JoinCores(g, moving, std::move(core), cores);
 }
 
 // The edges a walk may use, one flag per edge: with labels, both clips of the
@@ -626,6 +638,63 @@ absl::StatusOr<internal::LabelCosts> PlanLabels(const MotionGraph& g,
 }
 
 }  // namespace
+
+std::vector<KindReach> KindConnections(const MotionGraph& g,
+                                       double min_locomotion_speed_m_s) {
+  const std::vector<std::uint8_t> moving =
+      LocomotionNodes(g, min_locomotion_speed_m_s);
+  // The kinds clips carry (not the unlabelled clips' empty one), with cores.
+  std::vector<std::uint8_t> carried(g.labels().size(), 0);
+  for (const GraphClip& c : g.clips()) carried[c.label] = 1;
+  std::vector<std::string> kinds;
+  std::vector<std::vector<std::uint8_t>> cores;
+  for (std::size_t i = 0; i < g.labels().size(); ++i) {
+    if (!carried[i] || g.labels()[i].empty()) continue;
+    std::vector<std::uint8_t> core = KindCore(g, moving, g.labels()[i]);
+    if (core.empty()) continue;
+    kinds.push_back(g.labels()[i]);
+    cores.push_back(std::move(core));
+  }
+  const std::vector<std::uint8_t> usable =
+      JoinCores(g, moving, LocomotionCore(g, moving, {}), cores);
+  // Nodes of each kind's core.
+  std::vector<std::vector<std::uint8_t>> nodes_of(kinds.size());
+  for (std::size_t k = 0; k < kinds.size(); ++k) {
+    nodes_of[k].assign(g.nodes().size(), 0);
+    for (std::size_t e = 0; e < cores[k].size(); ++e) {
+      if (cores[k][e])
+        nodes_of[k][g.edges()[e].from] = nodes_of[k][g.edges()[e].to] = 1;
+    }
+  }
+  std::vector<KindReach> out;
+  for (std::size_t a = 0; a < kinds.size(); ++a) {
+    // Every node a walk from kind a's core reaches over usable edges.
+    std::vector<std::uint8_t> seen = nodes_of[a];
+    std::vector<int> open;
+    for (std::size_t n = 0; n < seen.size(); ++n) {
+      if (seen[n]) open.push_back(static_cast<int>(n));
+    }
+    while (!open.empty()) {
+      const int n = open.back();
+      open.pop_back();
+      for (int e : g.out_edges(n)) {
+        const int to = g.edges()[e].to;
+        if (usable[e] && !seen[to]) {
+          seen[to] = 1;
+          open.push_back(to);
+        }
+      }
+    }
+    for (std::size_t b = 0; b < kinds.size(); ++b) {
+      if (a == b) continue;
+      bool reached = false;
+      for (std::size_t n = 0; n < seen.size() && !reached; ++n)
+        reached = seen[n] && nodes_of[b][n];
+      out.push_back(KindReach{kinds[a], kinds[b], reached});
+    }
+  }
+  return out;
+}
 
 std::vector<double> WalkDeviations(const MotionGraph& g, const EdgeTracks& t,
                                    const Path& p, const Walk& walk) {

@@ -15,6 +15,7 @@
 #include "common/base/json.h"
 #include "common/graph/graph_file.h"
 #include "common/graph/motion_graph.h"
+#include "common/synthesis/path_search.h"
 #include "server/cli/commands.h"
 
 namespace motiongraph::cli {
@@ -79,6 +80,13 @@ void PrintText(const std::string& path, const MotionGraph& g) {
         name.empty() ? "unlabelled" : name, count, count == 1 ? "" : "s");
   }
   std::printf("  labels: %s\n", labels.c_str());
+  // Which kinds a path may ask for one after the other (path labels).
+  std::string reach;
+  for (const KindReach& k : KindConnections(g)) {
+    absl::StrAppendFormat(&reach, "%s%s to %s %s", reach.empty() ? "" : ", ",
+                          k.from, k.to, k.reachable ? "yes" : "NO");
+  }
+  if (!reach.empty()) std::printf("  a walk leads from: %s\n", reach.c_str());
   std::printf("\n%-24s %-12s %7s %7s %6s\n", "clip", "label", "frames", "kept",
               "kept%");
   for (std::size_t i = 0; i < g.clips().size(); ++i) {
@@ -113,6 +121,15 @@ void WriteJson(const std::string& path, const MotionGraph& g, JsonWriter& w) {
   w.Key("labels").BeginArray();
   for (const std::string& l : g.labels()) {
     if (!l.empty()) w.String(l);
+  }
+  w.EndArray();
+  w.Key("kind_reach").BeginArray();
+  for (const KindReach& k : KindConnections(g)) {
+    w.BeginObject();
+    w.Key("from").String(k.from);
+    w.Key("to").String(k.to);
+    w.Key("reachable").Bool(k.reachable);
+    w.EndObject();
   }
   w.EndArray();
   w.Key("transition_rms_m").BeginObject();

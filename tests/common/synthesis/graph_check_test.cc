@@ -72,6 +72,19 @@ TEST(GraphCheckTest, LeftTurnsOnlyAreToldToMirrorAndFollowMirrored) {
       << absl::StrJoin(mirrored.warnings, "\n");
 }
 
+// Walks and runs that never blend (as in the server's `walk-run`): each is
+// followed, and the check says a path cannot ask for one after the other.
+TEST(GraphCheckTest, KindsThatNeverMeetAreNamed) {
+  const GraphCheck check = Check(Graph("16_1[5-9],16_3[5-9]", true));
+  std::printf("[check] %s\n", DescribeGraphCheck(check).c_str());
+  for (const GraphCheckRow& r : check.rows) EXPECT_TRUE(r.ok) << r.path;
+  ASSERT_EQ(check.warnings.size(), 1u) << absl::StrJoin(check.warnings, "\n");
+  EXPECT_THAT(check.warnings[0],
+              HasSubstr("no walk on this graph leads from walk to run, nor "
+                        "from run to walk"));
+  EXPECT_THAT(check.warnings[0], HasSubstr("loosen --threshold"));
+}
+
 // One straight walking take cannot turn at all: both circles fail and say so.
 TEST(GraphCheckTest, OneTakeCannotTurnEitherWay) {
   const GraphCheck check = Check(Graph("16_15", false));

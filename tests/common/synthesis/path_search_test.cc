@@ -686,6 +686,25 @@ TEST(PathSearchLabelsTest, ARunIsRunWhereTheWalksNeverBlendIntoRuns) {
   for (const PlacedEdge& pe : r.walk.edges)
     runs += g.labels()[g.clips()[g.edges()[pe.edge].clip].label] == "run";
   EXPECT_EQ(runs, static_cast<int>(r.walk.edges.size()));
+  // Walk then run cannot be: no walk leads from one kind to the other, as
+  // KindConnections (and so the build's check) says.
+  const std::vector<KindReach> apart = KindConnections(g);
+  ASSERT_EQ(apart.size(), 2u);
+  for (const KindReach& k : apart) EXPECT_FALSE(k.reachable) << k.from;
+  o.path_labels = {PathLabel{0.0, 10.0, "walk"}, PathLabel{10.0, 20.0, "run"}};
+  ASSERT_OK_AND_ASSIGN(SearchResult unserved, SearchPath(g, tracks, path, o));
+  EXPECT_GT(unserved.label_mismatch_frames, 0);
+  // With a looser threshold the same clips connect, both ways, and the same
+  // path is served.
+  b.accept = AcceptRule::kMaxRms;
+  b.max_rms_m = 0.2;
+  ASSERT_OK_AND_ASSIGN(BuiltGraph loose, BuildMotionGraph(*src.db, labels, b));
+  for (const KindReach& k : KindConnections(loose.graph))
+    EXPECT_TRUE(k.reachable) << k.from << " to " << k.to;
+  const EdgeTracks loose_tracks = EdgeTracks::Build(loose.graph);
+  ASSERT_OK_AND_ASSIGN(SearchResult served,
+                       SearchPath(loose.graph, loose_tracks, path, o));
+  EXPECT_LT(served.label_mismatch_frames, unserved.label_mismatch_frames / 4);
 }
 
 TEST(PathSearchLabelsTest, LabelsKeepTheWalkToThoseClips) {
