@@ -22,6 +22,7 @@
 #include "client/shader_program.h"
 #include "client/ui_style.h"
 #include "common/base/file_io.h"
+#include "common/base/order_statistics.h"
 #include "imgui.h"
 
 namespace motiongraph::client {
@@ -116,9 +117,7 @@ void RecordFrameTime(AppState::Render& render, double frame_ms, double dt) {
   history.push_back(static_cast<float>(frame_ms));
   if (history.size() > kWindow) history.erase(history.begin());
   std::vector<float> sorted = history;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2,
-                   sorted.end());
-  render.frame_ms = sorted[sorted.size() / 2];
+  render.frame_ms = ValueAtRank(sorted, sorted.size() / 2);
   if (dt > 0.0) {
     const float fps = static_cast<float>(1.0 / dt);
     render.fps = render.fps == 0.0f ? fps : 0.9f * render.fps + 0.1f * fps;

@@ -42,14 +42,9 @@ void GraphSummaryToProto(const LoadedGraph& lg,
   out->set_nodes(static_cast<int>(g.nodes().size()));
   out->set_edges(static_cast<int>(g.edges().size()));
   out->set_transitions(static_cast<int>(g.transitions().size()));
-  // The kinds a request may ask for: labels some clip carries, not the
-  // unlabelled clips' empty one (which the graph lists even when every clip
-  // has a label, and which requests refuse).
-  std::vector<std::uint8_t> carried(g.labels().size(), 0);
-  for (const GraphClip& c : g.clips()) carried[c.label] = 1;
-  for (std::size_t i = 0; i < g.labels().size(); ++i) {
-    if (carried[i] && !g.labels()[i].empty()) out->add_labels(g.labels()[i]);
-  }
+  // The kinds a request may ask for (not the unlabelled clips' empty label,
+  // which the graph lists even when every clip has a label).
+  for (const std::string& label : CarriedLabels(g)) out->add_labels(label);
   out->set_frames_kept_fraction(g.FractionOfFramesKept());
   out->set_window_s(g.window_frames() / g.frame_rate_hz());
   out->set_build_info(g.build_info());

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "common/base/order_statistics.h"
 #include "common/base/status_macros.h"
 #include "common/motion/rotation.h"
 #include "common/synthesis/steering_metrics.h"

@@ -444,8 +444,8 @@ def report(header, frames, summary, timing):
               % (m.max_rotation_speed_over_source_max, m.max_rotation_speed_ratio))
     if m.label_mismatch_frames > 0:
         print("  labels: %d of %d frames played another kind of motion than the path asks "
-              "for there (the walk could not reach that kind from where it was: no "
-              "transition leads there)"
+              "for there (a switch takes some frames; many more mean no walk leads from "
+              "one kind to the other)"
               % (m.label_mismatch_frames, len(frames)))
     name = outcome_name(summary)
     line = "  outcome: %s" % name[len("OUTCOME_"):].lower()

@@ -156,6 +156,16 @@ absl::StatusOr<MotionGraph> MotionGraph::FromParts(Parts parts) {
   return g;
 }
 
+std::vector<std::string> CarriedLabels(const MotionGraph& g) {
+  std::vector<std::uint8_t> carried(g.labels().size(), 0);
+  for (const GraphClip& c : g.clips()) carried[c.label] = 1;
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < g.labels().size(); ++i) {
+    if (carried[i] && !g.labels()[i].empty()) out.push_back(g.labels()[i]);
+  }
+  return out;
+}
+
 double MotionGraph::FractionOfFramesKept() const {
   if (p_.num_database_frames == 0) return 0;
   std::int64_t kept = 0;

@@ -147,6 +147,10 @@ class MotionGraph {
   std::vector<int> out_begin_, out_;
 };
 
+// The labels some clip of `g` carries, in the graph's order, without the
+// unlabelled clips' empty one: the motion kinds a request may ask for.
+std::vector<std::string> CarriedLabels(const MotionGraph& g);
+
 }  // namespace motiongraph
 
 #endif  // MOTIONGRAPH_COMMON_GRAPH_MOTION_GRAPH_H_

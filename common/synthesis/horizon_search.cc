@@ -28,8 +28,8 @@ constexpr double kBoundBlockS = 0.125;
 // as well.
 constexpr std::size_t kBeamWidth = 64;
 // Horizons shorter than this are not beam-primed: their depth-first search is
-// cheap and the beam's cost is not repaid (steering's 1 s plans: 2x the CPU
-// with it; the path search's 0.6 and 1.25 s levels: no gain).
+// cheap and the beam's cost is not repaid (the path search's 0.6 and 1.25 s
+// levels: no gain; steering's 1 s plans, which turn it off: twice the CPU).
 constexpr double kBeamMinHorizonS = 1.5;
 // Expansions between checks of the clock and the cancel flag.
 constexpr std::int64_t kCheckEvery = 1024;

@@ -172,6 +172,22 @@ class HorizonSearch {
     int via_frames;
   };
 
+  // A partial walk of BeamPrime: its state, the entry it extends and the
+  // edge (frames played) that extends it.
+  struct BeamEntry {
+    State state;
+    // Index in beam_entries_, -1: the start.
+    int parent;
+    int edge, frames;
+  };
+  // A child competing for the next depth of the beam.
+  struct BeamCandidate {
+    // Mean error per frame of the partial walk it ends.
+    double order;
+    int parent;
+    Child child;
+  };
+
   bool Usable(int edge) const;
   // The usable out-edges of `node` (Usable, for this run's core_only; built
   // by Run).
@@ -232,16 +248,6 @@ class HorizonSearch {
   std::vector<Child> children_;
   std::vector<Level> levels_;
   // BeamPrime's buffers, kept between runs.
-  struct BeamEntry {
-    State state;
-    int parent;  // index in beam_entries_, -1: the start
-    int edge, frames;
-  };
-  struct BeamCandidate {
-    double order;  // mean error per frame of the partial walk
-    int parent;
-    Child child;
-  };
   std::vector<BeamEntry> beam_entries_;
   std::vector<BeamCandidate> beam_candidates_;
   std::vector<int> beam_;

@@ -214,24 +214,88 @@ std::vector<std::uint8_t> JoinCores(
   return core;
 }
 
+// The nodes of the edges flagged in `edges`.
+std::vector<std::uint8_t> NodesOf(const MotionGraph& g,
+                                  const std::vector<std::uint8_t>& edges) {
+  std::vector<std::uint8_t> nodes(g.nodes().size(), 0);
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    if (edges[e]) nodes[g.edges()[e].from] = nodes[g.edges()[e].to] = 1;
+  }
+  return nodes;
+}
+
+// Whether a walk from a node of `from` reaches a node of `to` over the edges
+// flagged in `usable`.
+bool Reaches(const MotionGraph& g, const std::vector<std::uint8_t>& usable,
+             std::vector<std::uint8_t> from,
+             const std::vector<std::uint8_t>& to) {
+  std::vector<int> open;
+  for (std::size_t n = 0; n < from.size(); ++n) {
+    if (!from[n]) continue;
+    if (to[n]) return true;
+    open.push_back(static_cast<int>(n));
+  }
+  while (!open.empty()) {
+    const int n = open.back();
+    open.pop_back();
+    for (int e : g.out_edges(n)) {
+      const int next = g.edges()[e].to;
+      if (!usable[e] || from[next]) continue;
+      if (to[next]) return true;
+      from[next] = 1;
+      open.push_back(next);
+    }
+  }
+  return false;
+}
+
 // With path labels ("walk here, run there") and no SearchOptions::labels: the
 // graph-wide core, the core of each kind asked for, and the edges between
 // them. On `walk-run` the graph-wide core is the walks (no edge leads from
-// them into its runs, nor back), so without this a stretch asking
-// to run was walked with every frame a mismatch. Each core is strongly
-// connected and an edge between cores enters another, so every walk can still
-// go on forever; a path asking for a kind it cannot get back from pays the
-// mismatches (SearchResult::label_mismatch_frames).
+// them into its runs, nor back), so without this a stretch asking to run was
+// walked with every frame a mismatch. Each core is strongly connected and an
+// edge between cores enters another, so every walk can still go on forever.
+// A kind asked for before a stretch of another kind joins only if a walk can
+// get back from it to the graph-wide core: entered for a short first stretch,
+// a core with no way out kept the rest of the path unserved (run 2 m then
+// walk 28 m on `walk-run`: all of it run, 290 of 317 frames mismatched).
 std::vector<std::uint8_t> AddPathLabelCores(
     const MotionGraph& g, const SearchOptions& o,
     const std::vector<std::uint8_t>& moving, std::vector<std::uint8_t> core) {
+  std::vector<PathLabel> stretches = o.path_labels;
+  std::stable_sort(stretches.begin(), stretches.end(),
+                   [](const PathLabel& a, const PathLabel& b) {
+                     return a.from_m < b.from_m;
+                   });
   std::vector<std::string> kinds;
-  for (const PathLabel& l : o.path_labels) {
+  for (const PathLabel& l : stretches) {
     if (std::find(kinds.begin(), kinds.end(), l.label) == kinds.end())
       kinds.push_back(l.label);
   }
+  // Whether every stretch from the kind's first one on asks for it.
+  auto to_the_end = [&](const std::string& kind) {
+    auto first =
+        std::find_if(stretches.begin(), stretches.end(),
+                     [&](const PathLabel& l) { return l.label == kind; });
+    return std::all_of(first, stretches.end(),
+                       [&](const PathLabel& l) { return l.label == kind; });
+  };
   std::vector<std::vector<std::uint8_t>> cores;
   for (const std::string& k : kinds) cores.push_back(KindCore(g, moving, k));
+  const std::vector<std::uint8_t> whole_nodes = NodesOf(g, core);
+  // Drop the kinds a walk could not leave, until none is left to drop (a
+  // kind's way back may have led through one dropped).
+  for (bool dropped = true; dropped;) {
+    dropped = false;
+    const std::vector<std::uint8_t> joined = JoinCores(g, moving, core, cores);
+    for (std::size_t k = 0; k < kinds.size(); ++k) {
+      if (cores[k].empty() || to_the_end(kinds[k])) continue;
+      if (!Reaches(g, joined, NodesOf(g, cores[k]), whole_nodes)) {
+        cores[k].clear();
+        dropped = true;
+      }
+    }
+  }
   return JoinCores(g, moving, std::move(core), cores);
 }
 
@@ -643,54 +707,26 @@ std::vector<KindReach> KindConnections(const MotionGraph& g,
                                        double min_locomotion_speed_m_s) {
   const std::vector<std::uint8_t> moving =
       LocomotionNodes(g, min_locomotion_speed_m_s);
-  // The kinds clips carry (not the unlabelled clips' empty one), with cores.
-  std::vector<std::uint8_t> carried(g.labels().size(), 0);
-  for (const GraphClip& c : g.clips()) carried[c.label] = 1;
+  // The kinds clips carry that have a core.
   std::vector<std::string> kinds;
   std::vector<std::vector<std::uint8_t>> cores;
-  for (std::size_t i = 0; i < g.labels().size(); ++i) {
-    if (!carried[i] || g.labels()[i].empty()) continue;
-    std::vector<std::uint8_t> core = KindCore(g, moving, g.labels()[i]);
+  for (const std::string& kind : CarriedLabels(g)) {
+    std::vector<std::uint8_t> core = KindCore(g, moving, kind);
     if (core.empty()) continue;
-    kinds.push_back(g.labels()[i]);
+    kinds.push_back(kind);
     cores.push_back(std::move(core));
   }
-  const std::vector<std::uint8_t> usable =
-      JoinCores(g, moving, LocomotionCore(g, moving, {}), cores);
-  // Nodes of each kind's core.
-  std::vector<std::vector<std::uint8_t>> nodes_of(kinds.size());
-  for (std::size_t k = 0; k < kinds.size(); ++k) {
-    nodes_of[k].assign(g.nodes().size(), 0);
-    for (std::size_t e = 0; e < cores[k].size(); ++e) {
-      if (cores[k][e])
-        nodes_of[k][g.edges()[e].from] = nodes_of[k][g.edges()[e].to] = 1;
-    }
-  }
+  const std::vector<std::uint8_t> whole = LocomotionCore(g, moving, {});
   std::vector<KindReach> out;
   for (std::size_t a = 0; a < kinds.size(); ++a) {
-    // Every node a walk from kind a's core reaches over usable edges.
-    std::vector<std::uint8_t> seen = nodes_of[a];
-    std::vector<int> open;
-    for (std::size_t n = 0; n < seen.size(); ++n) {
-      if (seen[n]) open.push_back(static_cast<int>(n));
-    }
-    while (!open.empty()) {
-      const int n = open.back();
-      open.pop_back();
-      for (int e : g.out_edges(n)) {
-        const int to = g.edges()[e].to;
-        if (usable[e] && !seen[to]) {
-          seen[to] = 1;
-          open.push_back(to);
-        }
-      }
-    }
     for (std::size_t b = 0; b < kinds.size(); ++b) {
       if (a == b) continue;
-      bool reached = false;
-      for (std::size_t n = 0; n < seen.size() && !reached; ++n)
-        reached = seen[n] && nodes_of[b][n];
-      out.push_back(KindReach{kinds[a], kinds[b], reached});
+      // What a search asked for kind a then kind b may use.
+      const std::vector<std::uint8_t> usable =
+          JoinCores(g, moving, whole, {cores[a], cores[b]});
+      out.push_back(KindReach{
+          kinds[a], kinds[b],
+          Reaches(g, usable, NodesOf(g, cores[a]), NodesOf(g, cores[b]))});
     }
   }
   return out;

@@ -104,7 +104,7 @@ struct SearchOptions {
   // a guard without it). Exact either way; off only to measure it.
   bool label_lower_bound = true;
   // Prime every horizon's incumbent by a beam search besides the greedy walks
-  // (HorizonSearch::BeamPrime): 44% less search CPU on the hard-path suite.
+  // (HorizonSearch::BeamPrime): 42% less search CPU on the hard-path suite.
   // Exact either way; off only to measure it.
   bool beam_prime = true;
   bool exhaustive =
@@ -199,10 +199,13 @@ struct SearchResult {
 
 // Whether a walk can go from one motion kind to another (the labels some clip
 // carries that have a locomotion core — the largest strongly connected set of
-// moving nodes within the kind): over the edges a search with path labels may
-// use (SearchOptions::path_labels), from kind `from`'s core into kind `to`'s.
-// One entry per ordered pair of such kinds. A path asking for `to` after
-// `from` where `reachable` is false pays a mismatch for every frame of it.
+// moving nodes within the kind): from kind `from`'s core into kind `to`'s over
+// the graph-wide core, those two cores and the edges between them, the most a
+// search asked for `from` then `to` may use (SearchOptions::path_labels; it
+// may use less: the locomotion core's progress rule is not applied here, so
+// `reachable` is an upper bound). One entry per ordered pair of such kinds. A
+// path asking for `to` after `from` where `reachable` is false pays a
+// mismatch for every frame of it.
 struct KindReach {
   std::string from, to;
   bool reachable = false;

@@ -202,6 +202,9 @@ class GraphPlanner final : public SteeringPlanner {
     so.cost_to_go_s = kCostToGoS;
     so.max_expansions_per_horizon = kMaxExpansionsPerPlan;
     so.max_cpu_s_per_horizon = kMaxCpuPerPlanS;
+    // Re-rooted plans are short and many: the beam's incumbent costs more
+    // than it saves there (steer_bench, 1 s plans: twice the CPU with it).
+    so.beam_prime = false;
     const std::vector<std::uint8_t>& mask =
         d.input.label >= 0 ? masks_[d.input.label] : session_mask_;
     State start;

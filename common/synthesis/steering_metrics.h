@@ -31,7 +31,6 @@
 
 #include <vector>
 
-#include "common/base/order_statistics.h"  // Percentile, for its users
 #include "common/motion/clip.h"
 #include "common/synthesis/steering.h"
 

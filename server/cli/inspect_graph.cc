@@ -13,6 +13,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "common/base/json.h"
+#include "common/base/order_statistics.h"
 #include "common/graph/graph_file.h"
 #include "common/graph/motion_graph.h"
 #include "common/synthesis/path_search.h"
@@ -41,8 +42,8 @@ TransitionSpread SpreadOf(const MotionGraph& g) {
   rms.reserve(g.transitions().size());
   for (const GraphTransition& t : g.transitions()) rms.push_back(t.rms_m);
   if (rms.empty()) return {};
-  std::sort(rms.begin(), rms.end());
-  return {rms[rms.size() / 2], rms.back()};
+  const double largest = *std::max_element(rms.begin(), rms.end());
+  return {ValueAtRank(rms, rms.size() / 2), largest};
 }
 
 std::string LabelName(const MotionGraph& g, int label) {
@@ -117,11 +118,9 @@ void WriteJson(const std::string& path, const MotionGraph& g, JsonWriter& w) {
   w.Key("transitions").Int(static_cast<std::int64_t>(g.transitions().size()));
   w.Key("window_s").Number(g.window_frames() / g.frame_rate_hz());
   w.Key("frames_kept_fraction").Number(g.FractionOfFramesKept());
-  // The unlabelled clips' empty label is not one to ask for.
+  // The kinds a request may ask for, as ListGraphs lists them.
   w.Key("labels").BeginArray();
-  for (const std::string& l : g.labels()) {
-    if (!l.empty()) w.String(l);
-  }
+  for (const std::string& l : CarriedLabels(g)) w.String(l);
   w.EndArray();
   w.Key("kind_reach").BeginArray();
   for (const KindReach& k : KindConnections(g)) {

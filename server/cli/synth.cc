@@ -130,9 +130,9 @@ void PrintMetrics(const SynthesisMetrics& m, const Skeleton& skeleton,
   if (m.label_mismatch_frames > 0) {
     std::printf(
         "  labels: %d of %d frames played another kind of motion than the "
-        "path asks for there (the walk could not reach that kind from where "
-        "it was: no transition leads there; a graph built with a higher "
-        "--threshold may have one)\n",
+        "path asks for there (a switch takes some frames; many more mean no "
+        "walk leads from one kind to the other: `motiongraph inspect` on the "
+        "graph says which do, and a higher --threshold may connect them)\n",
         m.label_mismatch_frames, m.frames);
   }
   std::printf("  outcome: %s\n", OutcomeLine(m).c_str());

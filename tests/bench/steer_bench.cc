@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "common/base/order_statistics.h"
 #include "common/graph/graph_file.h"
 #include "common/motion/rotation.h"
 #include "common/synthesis/steering_metrics.h"

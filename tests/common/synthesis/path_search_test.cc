@@ -117,6 +117,40 @@ INSTANTIATE_TEST_SUITE_P(
              (std::get<1>(param_info.param) ? "WithLowerBound" : "");
     });
 
+// Exact with the beam's incumbent too: horizons of 1.5 s, from which every
+// horizon is beam-primed (the cases above are shorter), against exhaustive
+// search; and the beam ran (fewer expansions with it over the cases).
+TEST(PathSearchTest, BeamPrimedSearchEqualsExhaustiveSearch) {
+  int compared = 0;
+  std::int64_t with_beam = 0, without = 0;
+  ForEachRandomCase(53, 1, [&](const RandomCase& c) {
+    SearchOptions o;
+    o.horizon_s = 1.5;
+    o.first_horizon_s = 1.5;
+    o.max_motion_s = 4;
+    o.cost_to_go_s = 0.5;
+    o.max_expansions_per_horizon = 100'000'000;
+    o.max_cpu_s_per_horizon = 600;
+    ASSERT_OK_AND_ASSIGN(SearchResult bb,
+                         SearchPath(c.graph, c.tracks, c.path, o));
+    o.beam_prime = false;
+    ASSERT_OK_AND_ASSIGN(SearchResult plain,
+                         SearchPath(c.graph, c.tracks, c.path, o));
+    o.exhaustive = true;
+    ASSERT_OK_AND_ASSIGN(SearchResult ex,
+                         SearchPath(c.graph, c.tracks, c.path, o));
+    EXPECT_FALSE(bb.expansion_guard || bb.time_guard || ex.expansion_guard ||
+                 ex.time_guard);
+    EXPECT_TRUE(SameEdges(bb.walk, ex.walk)) << "seed " << c.seed;
+    EXPECT_DOUBLE_EQ(bb.total_error_m2, ex.total_error_m2) << "seed " << c.seed;
+    with_beam += bb.expansions;
+    without += plain.expansions;
+    ++compared;
+  });
+  EXPECT_GE(compared, 10);
+  EXPECT_LT(with_beam, without) << "the beam must have run";
+}
+
 // Exact where a walk halts in the first horizon, whose objective charges a
 // halting walk its mean per frame (the random paths above are too long for
 // it to ever apply): short lines in random directions on the same graphs.
