@@ -90,9 +90,16 @@ if [ "$server" = 1 ]; then
         --ignorefile "$here/Containerfile.dockerignore"
         --build-context "mocap=$context" --build-arg "MOCAP=$mode"
         --build-arg "BASE_IMAGE=$base" -t "$tag")
+  # Which source the image holds (the build copies the working tree as it is): the commit,
+  # with "-dirty" when the tree had uncommitted edits. `podman inspect` shows it.
+  revision="$(git -C "$repo" rev-parse HEAD 2>/dev/null || echo unknown)"
+  if [ "$revision" != unknown ] && [ -n "$(git -C "$repo" status --porcelain 2>/dev/null)" ]; then
+    revision="$revision-dirty"
+  fi
+  args+=(--label "org.opencontainers.image.revision=$revision")
   [ -z "$graphs" ] || args+=(--build-arg "GRAPHS=$graphs")
   [ -z "$bake_flags" ] || args+=(--build-arg "BAKE_BUILD_FLAGS=$bake_flags")
-  echo "build-image: building $tag (graphs: $mode${context:+ from $context})"
+  echo "build-image: building $tag from $revision (graphs: $mode${context:+ from $context})"
   podman build "${args[@]}" "${extra[@]}" "$repo"
 fi
 if [ "$proxy" = 1 ]; then

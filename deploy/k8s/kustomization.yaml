@@ -4,12 +4,7 @@
 apiVersion: kustomize.config.k8s.io/v1beta1
 kind: Kustomization
 resources:
-  - namespace.yaml
-  - configmap.yaml
-  - deployment.yaml
-  - service.yaml
-  - hpa.yaml
-  - pdb.yaml
+  - base
 # On a real cluster, point at your registry:
 # images:
 #   - name: localhost/motiongraph-server

@@ -81,7 +81,19 @@ function loadFile(file) {
 const KUSTOMIZE_KEYS = new Set(["apiVersion", "kind", "resources", "namespace", "images",
   "patches"]);
 
-function loadKustomization(dir) {
+// kustomize refuses a directory resource that contains a kustomization already being loaded
+// (an overlay inside its own base: "cycle detected: candidate root ... contains visited root").
+function checkNoCycle(file, candidate, visiting) {
+  for (const v of visiting) {
+    const rel = path.relative(candidate, v);
+    if (!rel.startsWith("..") && !path.isAbsolute(rel)) {
+      throw new Error(`${file}: cycle: resource ${candidate} contains ${v}, which is being loaded ` +
+        "(kustomize refuses it: keep the base in a sibling directory)");
+    }
+  }
+}
+
+function loadKustomization(dir, visiting = []) {
   const file = ["kustomization.yaml", "kustomization.yml"].map((f) => path.join(dir, f))
     .find((f) => fs.existsSync(f));
   if (!file) throw new Error(`${dir}: no kustomization.yaml`);
@@ -92,7 +104,12 @@ function loadKustomization(dir) {
   let items = [];
   for (const r of k.resources || []) {
     const p = path.resolve(dir, r);
-    items = items.concat(fs.statSync(p).isDirectory() ? loadKustomization(p) : loadFile(p));
+    if (fs.statSync(p).isDirectory()) {
+      checkNoCycle(file, p, [...visiting, path.resolve(dir)]);
+      items = items.concat(loadKustomization(p, [...visiting, path.resolve(dir)]));
+    } else {
+      items = items.concat(loadFile(p));
+    }
   }
   for (const patch of k.patches || []) {
     if (typeof patch.patch !== "string" || !patch.target) {

@@ -5,7 +5,7 @@
 apiVersion: kustomize.config.k8s.io/v1beta1
 kind: Kustomization
 resources:
-  - ../
+  - ../base
   - pvc.yaml
 patches:
   - target:

@@ -131,12 +131,13 @@ spec:
             preStop:
               exec:
                 command: ["/bin/sleep", "5"]
-          # Measured per replica (README, "How the service scales"): ~55 MiB resident with the
-          # walk-run graph idle, CPU-bound while searching.
+          # Measured per replica: 203-222 MiB resident with the baked walk-run graph idle
+          # (its 185 MB file is read whole), a build at start from mounted mocap peaks at
+          # about 380 MiB; CPU-bound while searching.
           resources:
             requests:
               cpu: "1"
-              memory: 256Mi
+              memory: 512Mi
             limits:
               cpu: "2"
               memory: 1Gi
