@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
@@ -287,6 +288,27 @@ absl::Status LoadGraphFiles(const GraphLoadOptions& o,
 
 // One build spec, unless a graph of that name is already loaded; a build
 // that fails is recorded as that graph's failure. Errors: only a stop.
+// When `subdir` is missing under `data_dir` but `data_dir` itself holds mocap
+// files (the subject's folder mounted or given as the data root, one level
+// too deep), what to do instead; else empty.
+std::string MocapLayoutHint(const std::string& data_dir,
+                            const std::string& subdir) {
+  if (subdir.empty()) return "";
+  std::error_code ec;
+  for (fs::directory_iterator it(data_dir, ec), end; !ec && it != end;
+       it.increment(ec)) {
+    const std::string ext =
+        absl::AsciiStrToLower(it->path().extension().string());
+    if (ext == ".asf" || ext == ".amc" || ext == ".bvh") {
+      return absl::StrCat("; ", data_dir, " itself holds mocap files (",
+                          it->path().filename().string(),
+                          "): give the folder above it, whose ", subdir,
+                          "/ holds them");
+    }
+  }
+  return "";
+}
+
 absl::Status LoadBuiltGraph(const GraphLoadOptions& o,
                             const GraphBuildSpec& spec,
                             GraphRegistry& registry) {
@@ -304,7 +326,8 @@ absl::Status LoadBuiltGraph(const GraphLoadOptions& o,
       Log(o, absl::StrCat("graph ", spec.name, ": not built: no mocap at ",
                           dir.string(),
                           " (--build=default-if-data builds it only when its "
-                          "data is there)"));
+                          "data is there)",
+                          MocapLayoutHint(o.data_dir, spec.subdir)));
       return absl::OkStatus();
     }
   }
@@ -356,7 +379,8 @@ absl::Status CheckWhatLoaded(const GraphLoadOptions& o,
               "no graphs to serve: --graphs holds no .mgraph file and ",
               spec.name, " was not built: no mocap at ",
               (fs::path(o.data_dir) / spec.subdir).string(),
-              " (set MOTIONGRAPH_DATA or --data, or mount graph files)"));
+              " (set MOTIONGRAPH_DATA or --data, or mount graph files)",
+              MocapLayoutHint(o.data_dir, spec.subdir)));
         }
       }
       return absl::FailedPreconditionError(

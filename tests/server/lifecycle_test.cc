@@ -369,6 +369,16 @@ TEST_F(LifecycleTest, LoadFailuresAndBadFlagsExitNonZero) {
   EXPECT_THAT(skipped.status().message(),
               ::testing::HasSubstr("walk-run was not built: no mocap at "
                                    "/nonexistent/16"));
+  // The subject's own folder given as the data root (a container's mocap
+  // mounted one level too deep): the message says which folder to give.
+  auto too_deep = ServerProcess::Start(
+      {"--data", DataDir() + "/16", "--build=default-if-data"});
+  ASSERT_FALSE(too_deep.ok());
+  EXPECT_THAT(too_deep.status().message(),
+              ::testing::HasSubstr("/16 itself holds mocap files"));
+  EXPECT_THAT(too_deep.status().message(),
+              ::testing::HasSubstr("give the folder above it, whose 16/ holds "
+                                   "them"));
 
   auto bad_flag = ServerProcess::Start({"--max-streams", "0"});
   ASSERT_FALSE(bad_flag.ok());
