@@ -2,6 +2,7 @@
 // drains for --drain-timeout-s and exits 0 (1 if no graph could be loaded, or
 // any failed with --require-all-graphs; 2 for bad flags).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -47,7 +48,9 @@ int main(int argc, char** argv) {
                  "NAME=SUBDIR:GLOB@FPS (repeatable; 'default' for the one "
                  "below; 'default-if-data' for it only when its mocap is "
                  "there, else skipped without a failure; 'none' for no "
-                 "build). Default without --graphs: " +
+                 "build, whatever other --build values say, so it can be "
+                 "appended to a command that has them). Default without "
+                 "--graphs: " +
                      mgs::FormatGraphBuildSpec(mgs::DefaultGraphBuildSpec()));
   app.add_option("--threshold", o.threshold,
                  "Transition threshold for --build graphs: auto (chosen from "
@@ -164,6 +167,10 @@ int main(int argc, char** argv) {
 
   // --graphs alone serves exactly those files: no build needs mocap.
   if (builds.empty() && !o.graphs_dir.empty()) o.builds.clear();
+  // 'none' wins: appended to the image's default command (which has
+  // --build=default-if-data), it must not combine with it.
+  if (std::find(builds.begin(), builds.end(), "none") != builds.end())
+    builds = {"none"};
   if (!builds.empty()) {
     o.builds.clear();
     for (const std::string& text : builds) {

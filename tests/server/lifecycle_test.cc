@@ -380,6 +380,17 @@ TEST_F(LifecycleTest, LoadFailuresAndBadFlagsExitNonZero) {
               ::testing::HasSubstr("give the folder above it, whose 16/ holds "
                                    "them"));
 
+  // --build=none appended to a command that builds (the Kubernetes overlay
+  // on the image's default command): nothing is built, even with the mocap
+  // there, so an empty graphs volume fails loudly.
+  ScratchDir empty("none-graphs");
+  auto none =
+      ServerProcess::Start({"--data", DataDir(), "--graphs", empty.path(),
+                            "--build=default-if-data", "--build=none"});
+  ASSERT_FALSE(none.ok());
+  EXPECT_THAT(none.status().message(),
+              ::testing::HasSubstr("no --build spec was given"));
+
   auto bad_flag = ServerProcess::Start({"--max-streams", "0"});
   ASSERT_FALSE(bad_flag.ok());
   EXPECT_THAT(bad_flag.status().message(), ::testing::HasSubstr("code 2"));

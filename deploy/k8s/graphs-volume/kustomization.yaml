@@ -1,6 +1,7 @@
 # Graphs from the motiongraph-graphs volume instead of the image: the image can then be built
-# with --mocap none. The server serves exactly the files on the volume (--build=none: no
-# built-in default graph, so an empty volume fails loudly instead of serving nothing).
+# with --mocap none. The server serves exactly the files on the volume (--build=none, which
+# wins over the base's --build=default-if-data: no built-in default graph, so an empty volume
+# fails loudly instead of serving nothing).
 ---
 apiVersion: kustomize.config.k8s.io/v1beta1
 kind: Kustomization

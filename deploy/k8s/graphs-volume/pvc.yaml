@@ -1,6 +1,9 @@
-# Graph files (NAME.mgraph) on a shared volume, mounted read-only by every replica. Fill it
-# once, e.g. with `motiongraph build ... --out walk-run.mgraph` on any machine and `kubectl cp`
-# into a pod that mounts the claim read-write; new graphs appear on the next rollout.
+# Graph files (NAME.mgraph, e.g. from `motiongraph build ... --out walk-run.mgraph` on any
+# machine) on a shared volume, mounted read-only by every replica; new graphs appear on the
+# next rollout. A ReadOnlyMany claim cannot be mounted read-write, so the volume behind it is
+# filled outside this claim: a PersistentVolume your storage pre-populates (an NFS export, a
+# disk made from an image), or, where the storage class offers ReadWriteMany, change
+# accessModes to it and `kubectl cp` the files into a pod that mounts the claim read-write.
 ---
 apiVersion: v1
 kind: PersistentVolumeClaim
