@@ -2,6 +2,7 @@
 #include "server/graph_loader.h"
 
 #include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -51,6 +52,13 @@ bool Stopped(const GraphLoadOptions& o) {
 }
 
 // Every *.mgraph directly in `dir`, sorted, as (name, path).
+// For a file or folder this process may not read: who it runs as (in the
+// image, uid 10001, which a mounted volume's files must be readable by).
+std::string ReadableHint() {
+  return absl::StrCat(" (this server runs as uid ", geteuid(),
+                      ": the folder and its files must be readable by it)");
+}
+
 absl::StatusOr<std::vector<std::pair<std::string, std::string>>> ListGraphFiles(
     const std::string& dir) {
   std::error_code ec;
@@ -66,7 +74,7 @@ absl::StatusOr<std::vector<std::pair<std::string, std::string>>> ListGraphFiles(
   }
   if (ec) {
     return absl::PermissionDeniedError(
-        absl::StrCat("--graphs ", dir, ": ", ec.message()));
+        absl::StrCat("--graphs ", dir, ": ", ec.message(), ReadableHint()));
   }
   std::sort(out.begin(), out.end());
   return out;
@@ -274,7 +282,11 @@ absl::Status LoadGraphFiles(const GraphLoadOptions& o,
     }
     absl::StatusOr<MotionGraph> g = ReadGraphFile(path);
     if (!g.ok()) {
-      RecordFailure(o, registry, name, path, g.status());
+      absl::Status s = g.status();
+      if (absl::IsPermissionDenied(s))
+        s = absl::PermissionDeniedError(
+            absl::StrCat(s.message(), ReadableHint()));
+      RecordFailure(o, registry, name, path, s);
       continue;
     }
     const std::string line = Describe(*g);
