@@ -22,6 +22,7 @@ motiongraph_common_library(motiongraph_synthesis
   steering_matcher.cc
   steering_metrics.cc
   synthesis.cc
+  usable_edges.cc
   walk.cc
 )
 target_link_libraries(motiongraph_synthesis PUBLIC motiongraph_graph)

@@ -8,7 +8,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "common/synthesis/path_io.h"
-#include "common/synthesis/path_search.h"
+#include "common/synthesis/usable_edges.h"
 
 namespace motiongraph {
 namespace {

@@ -197,23 +197,6 @@ struct SearchResult {
       0;  // CPU time until the first chunk was committed.
 };
 
-// Whether a walk can go from one motion kind to another (the labels some clip
-// carries that have a locomotion core — the largest strongly connected set of
-// moving nodes within the kind): from kind `from`'s core into kind `to`'s over
-// the graph-wide core, those two cores and the edges between them, the most a
-// search asked for `from` then `to` may use (SearchOptions::path_labels; it
-// may use less: the locomotion core's progress rule is not applied here, so
-// `reachable` is an upper bound). One entry per ordered pair of such kinds. A
-// path asking for `to` after `from` where `reachable` is false pays a
-// mismatch for every frame of it.
-struct KindReach {
-  std::string from, to;
-  bool reachable = false;
-};
-std::vector<KindReach> KindConnections(
-    const MotionGraph& g,
-    double min_locomotion_speed_m_s = SearchOptions{}.min_locomotion_speed_m_s);
-
 // Searches for a walk following `path`. `on_chunk` (may be empty) receives each
 // committed chunk as soon as it is committed; returning false stops the search
 // (reported as cancelled). InvalidArgument for options out of range;

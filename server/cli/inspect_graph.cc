@@ -16,7 +16,7 @@
 #include "common/base/order_statistics.h"
 #include "common/graph/graph_file.h"
 #include "common/graph/motion_graph.h"
-#include "common/synthesis/path_search.h"
+#include "common/synthesis/usable_edges.h"
 #include "server/cli/commands.h"
 
 namespace motiongraph::cli {

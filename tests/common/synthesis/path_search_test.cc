@@ -12,6 +12,7 @@
 #include "common/io/bvh_writer.h"
 #include "common/motion/kinematics.h"
 #include "common/synthesis/path_io.h"
+#include "common/synthesis/usable_edges.h"
 #include "tests/util/mocap_fixtures.h"
 #include "tests/util/synthetic_graph.h"
 
