@@ -76,6 +76,22 @@ bool SameEdges(const Walk& a, const Walk& b) {
   return true;
 }
 
+// The branch and bound with `o` on case `c`, expected to find the walk and
+// error exhaustive search does, with no guard firing and no more expansions.
+SearchResult ExpectEqualsExhaustive(const RandomCase& c, SearchOptions o) {
+  absl::StatusOr<SearchResult> bb = SearchPath(c.graph, c.tracks, c.path, o);
+  o.exhaustive = true;
+  absl::StatusOr<SearchResult> ex = SearchPath(c.graph, c.tracks, c.path, o);
+  EXPECT_TRUE(bb.ok() && ex.ok()) << "seed " << c.seed;
+  if (!bb.ok() || !ex.ok()) return SearchResult{};
+  EXPECT_FALSE(bb->expansion_guard || bb->time_guard || ex->expansion_guard ||
+               ex->time_guard);
+  EXPECT_TRUE(SameEdges(bb->walk, ex->walk)) << "seed " << c.seed;
+  EXPECT_DOUBLE_EQ(bb->total_error_m2, ex->total_error_m2) << "seed " << c.seed;
+  EXPECT_LE(bb->expansions, ex->expansions) << "seed " << c.seed;
+  return *bb;
+}
+
 // Exact on random graphs, for Kovar's objective and with a cost-to-go, with
 // and without the lower bound on the error still to come.
 class BranchAndBoundTest
@@ -90,20 +106,7 @@ TEST_P(BranchAndBoundTest, EqualsExhaustiveSearch) {
     o.max_motion_s = 8;
     o.cost_to_go_s = std::get<0>(GetParam());
     o.lower_bound = std::get<1>(GetParam());
-    ASSERT_OK_AND_ASSIGN(SearchResult bb,
-                         SearchPath(c.graph, c.tracks, c.path, o));
-    o.exhaustive = true;
-    ASSERT_OK_AND_ASSIGN(SearchResult ex,
-                         SearchPath(c.graph, c.tracks, c.path, o));
-    EXPECT_FALSE(bb.expansion_guard || bb.time_guard || ex.expansion_guard ||
-                 ex.time_guard);
-    ASSERT_EQ(bb.walk.edges.size(), ex.walk.edges.size()) << "seed " << c.seed;
-    for (std::size_t i = 0; i < bb.walk.edges.size(); ++i) {
-      EXPECT_EQ(bb.walk.edges[i].edge, ex.walk.edges[i].edge)
-          << "seed " << c.seed << " edge " << i;
-    }
-    EXPECT_DOUBLE_EQ(bb.total_error_m2, ex.total_error_m2);
-    EXPECT_LE(bb.expansions, ex.expansions);
+    const SearchResult bb = ExpectEqualsExhaustive(c, o);
     ++compared;
   });
   EXPECT_GE(compared, 10);
@@ -132,18 +135,10 @@ TEST(PathSearchTest, BeamPrimedSearchEqualsExhaustiveSearch) {
     o.cost_to_go_s = 0.5;
     o.max_expansions_per_horizon = 100'000'000;
     o.max_cpu_s_per_horizon = 600;
-    ASSERT_OK_AND_ASSIGN(SearchResult bb,
-                         SearchPath(c.graph, c.tracks, c.path, o));
+    const SearchResult bb = ExpectEqualsExhaustive(c, o);
     o.beam_prime = false;
     ASSERT_OK_AND_ASSIGN(SearchResult plain,
                          SearchPath(c.graph, c.tracks, c.path, o));
-    o.exhaustive = true;
-    ASSERT_OK_AND_ASSIGN(SearchResult ex,
-                         SearchPath(c.graph, c.tracks, c.path, o));
-    EXPECT_FALSE(bb.expansion_guard || bb.time_guard || ex.expansion_guard ||
-                 ex.time_guard);
-    EXPECT_TRUE(SameEdges(bb.walk, ex.walk)) << "seed " << c.seed;
-    EXPECT_DOUBLE_EQ(bb.total_error_m2, ex.total_error_m2) << "seed " << c.seed;
     with_beam += bb.expansions;
     without += plain.expansions;
     ++compared;
@@ -204,7 +199,8 @@ struct Expansions {
   std::int64_t with = 0, without = 0;
   int compared = 0;
 };
-Expansions SameWalksWithAndWithout(std::uint32_t seed, const SearchOptions& o,
+Expansions SameWalksWithAndWithout(const char* aid, std::uint32_t seed,
+                                   const SearchOptions& o,
                                    void (*off)(SearchOptions&),
                                    bool each_fewer) {
   Expansions out;
@@ -222,6 +218,9 @@ Expansions SameWalksWithAndWithout(std::uint32_t seed, const SearchOptions& o,
     out.without += b.expansions;
     ++out.compared;
   });
+  std::printf("[search] %s: %lld expansions against %lld without\n", aid,
+              static_cast<long long>(out.with),
+              static_cast<long long>(out.without));
   return out;
 }
 
@@ -235,10 +234,8 @@ TEST(PathSearchTest, LowerBoundPrunesWithoutChangingTheWalk) {
   o.max_motion_s = 8;
   o.cost_to_go_s = 0.5;
   const Expansions e = SameWalksWithAndWithout(
-      23, o, [](SearchOptions& x) { x.lower_bound = false; }, true);
-  std::printf("[search] lower bound: %lld expansions against %lld without\n",
-              static_cast<long long>(e.with),
-              static_cast<long long>(e.without));
+      "lower bound", 23, o, [](SearchOptions& x) { x.lower_bound = false; },
+      true);
   EXPECT_LT(e.with, e.without / 2);
 }
 
@@ -252,10 +249,8 @@ TEST(PathSearchTest, BeamPrimingKeepsTheWalk) {
   o.max_motion_s = 8;
   o.cost_to_go_s = 0.5;
   const Expansions e = SameWalksWithAndWithout(
-      41, o, [](SearchOptions& x) { x.beam_prime = false; }, false);
-  std::printf("[search] beam priming: %lld expansions against %lld without\n",
-              static_cast<long long>(e.with),
-              static_cast<long long>(e.without));
+      "beam priming", 41, o, [](SearchOptions& x) { x.beam_prime = false; },
+      false);
   EXPECT_GE(e.compared, 10);
   EXPECT_LT(e.with, e.without);
 }
