@@ -32,17 +32,16 @@ x-server: &server
     # are served).
     - --build=default-if-data
     - --cache-dir=/var/cache/motiongraph
-    - --drain-timeout-s=20
+    # 8 s: podman-compose 1.0.3 ignores stop_grace_period and kills after podman's 10 s.
+    - --drain-timeout-s=8
     # Long-lived client connections to one replica are closed (GOAWAY) after 5 minutes, so
     # clients doing their own round robin re-resolve and spread again.
     - --max-connection-age-s=300
     # Prometheus metrics inside the container (as the image's default command has them).
     - --metrics-listen=0.0.0.0:9464
   restart: unless-stopped
-  # SIGTERM starts the drain; the server exits 0 within --drain-timeout-s. podman-compose
-  # 1.0.3 ignores stop_grace_period and stops with podman's 10 s, which kills a stream still
-  # draining (exit 137): stop with `podman-compose -f deploy/compose.yaml stop -t 30` (docker
-  # compose honours it).
+  # SIGTERM starts the drain; the server exits 0 within --drain-timeout-s (above), inside
+  # podman-compose's fixed 10 s; docker compose honours stop_grace_period.
   stop_signal: SIGTERM
   stop_grace_period: 30s
   # Health: the image's HEALTHCHECK (mg-health-probe against the gRPC health service).
