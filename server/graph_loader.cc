@@ -51,7 +51,6 @@ bool Stopped(const GraphLoadOptions& o) {
   return o.stop != nullptr && o.stop->load();
 }
 
-// Every *.mgraph directly in `dir`, sorted, as (name, path).
 // For a file or folder this process may not read: who it runs as (in the
 // image, uid 10001, which a mounted volume's files must be readable by).
 std::string ReadableHint() {
@@ -59,6 +58,7 @@ std::string ReadableHint() {
                       ": the folder and its files must be readable by it)");
 }
 
+// Every *.mgraph directly in `dir`, sorted, as (name, path).
 absl::StatusOr<std::vector<std::pair<std::string, std::string>>> ListGraphFiles(
     const std::string& dir) {
   std::error_code ec;
@@ -298,8 +298,6 @@ absl::Status LoadGraphFiles(const GraphLoadOptions& o,
   return absl::OkStatus();
 }
 
-// One build spec, unless a graph of that name is already loaded; a build
-// that fails is recorded as that graph's failure. Errors: only a stop.
 // When `subdir` is missing under `data_dir` but `data_dir` itself holds mocap
 // files (the subject's folder mounted or given as the data root, one level
 // too deep), what to do instead; else empty.
@@ -321,6 +319,8 @@ std::string MocapLayoutHint(const std::string& data_dir,
   return "";
 }
 
+// One build spec, unless a graph of that name is already loaded; a build
+// that fails is recorded as that graph's failure. Errors: only a stop.
 absl::Status LoadBuiltGraph(const GraphLoadOptions& o,
                             const GraphBuildSpec& spec,
                             GraphRegistry& registry) {
