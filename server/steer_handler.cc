@@ -257,6 +257,9 @@ grpc::Status SteerHandler::Run() {
         // free (freeing it after Finish kept the worker busy that long).
         run->session = nullptr;
         owned.reset();
+        // Free before the stream ends: the client may start its next session
+        // as soon as it sees the end.
+        WorkerPool::ReleaseCurrentTask();
         queue->Finish(std::move(status));
       },
       [queue] { return queue->closed(); });

@@ -5,6 +5,23 @@
 #include <utility>
 
 namespace motiongraph::server {
+namespace {
+
+// The pool whose task this thread runs, and whether that task released its
+// worker early (ReleaseCurrentTask).
+thread_local WorkerPool* t_pool = nullptr;
+thread_local bool t_released = false;
+
+}  // namespace
+
+void WorkerPool::ReleaseCurrentTask() {
+  if (t_pool == nullptr || t_released) return;
+  {
+    std::lock_guard<std::mutex> lock(t_pool->mu_);
+    --t_pool->busy_;
+  }
+  t_released = true;
+}
 
 WorkerPool::WorkerPool(int threads, int queue_bound)
     : num_threads_(std::max(1, threads)),
@@ -69,6 +86,7 @@ int WorkerPool::queued() const {
 }
 
 void WorkerPool::Loop() {
+  t_pool = this;
   std::unique_lock<std::mutex> lock(mu_);
   while (true) {
     cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
@@ -76,11 +94,12 @@ void WorkerPool::Loop() {
     std::function<void()> task = std::move(queue_.front().task);
     queue_.pop_front();
     ++busy_;
+    t_released = false;
     lock.unlock();
     task();
     task = nullptr;  // Release captured state outside the lock.
     lock.lock();
-    --busy_;
+    if (!t_released) --busy_;
   }
 }
 

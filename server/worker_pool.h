@@ -37,6 +37,14 @@ class WorkerPool {
   // Idempotent; blocks until every accepted task has run.
   void Stop();
 
+  // Called by a running task that is about to end (its result handed over,
+  // only its captured state left to free): its worker counts as free from
+  // now on, so a task submitted next is accepted and runs as soon as a worker
+  // loops back. Without it a client starting its next session the moment the
+  // last one ended could be refused for a worker still freeing the old one.
+  // Once per task; a no-op outside a pool's task.
+  static void ReleaseCurrentTask();
+
   int threads() const { return num_threads_; }
   int queue_bound() const { return queue_bound_; }
   int busy() const;    // Tasks running now.

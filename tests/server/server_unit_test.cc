@@ -50,6 +50,47 @@ TEST(WorkerPoolTest, RefusesAtOnceWhenWorkersAndQueueAreFull) {
   EXPECT_FALSE(pool.TrySubmit([] {}));
 }
 
+// A task that releases its worker before it ends (its result handed over)
+// lets the next task in at once, on a pool with no queue; that task runs
+// when the worker is back. Without the release it is refused.
+TEST(WorkerPoolTest, AReleasedWorkerTakesTheNextTaskWhenItIsBack) {
+  std::atomic<bool> released{false}, finish{false};
+  std::atomic<int> ran{0};
+  WorkerPool pool(1, 0);
+  struct Finish {
+    std::atomic<bool>& flag;
+    ~Finish() { flag = true; }
+  } finish_on_exit{finish};
+  ASSERT_TRUE(pool.TrySubmit([&] {
+    WorkerPool::ReleaseCurrentTask();
+    WorkerPool::ReleaseCurrentTask();  // Once per task: the second is a no-op.
+    released = true;
+    while (!finish.load()) std::this_thread::sleep_for(milliseconds(1));
+    ++ran;
+  }));
+  while (!released.load()) std::this_thread::sleep_for(milliseconds(1));
+  EXPECT_EQ(pool.busy(), 0);
+  EXPECT_TRUE(pool.TrySubmit([&] { ++ran; }));
+  EXPECT_FALSE(
+      pool.TrySubmit([&] { ++ran; }));  // Its one worker is spoken for.
+  finish = true;
+  pool.Stop();
+  EXPECT_EQ(ran.load(), 2);
+  EXPECT_EQ(pool.busy(), 0);
+
+  // Without the release a running task keeps its worker.
+  std::atomic<bool> go{false};
+  WorkerPool plain(1, 0);
+  ASSERT_TRUE(plain.TrySubmit([&] {
+    while (!go.load()) std::this_thread::sleep_for(milliseconds(1));
+  }));
+  while (plain.busy() < 1) std::this_thread::sleep_for(milliseconds(1));
+  EXPECT_FALSE(plain.TrySubmit([] {}));
+  go = true;
+  WorkerPool::ReleaseCurrentTask();  // Outside a pool's task: a no-op.
+  plain.Stop();
+}
+
 TEST(StreamQueueTest, PushBlocksWhenFullAndCloseReleasesTheProducer) {
   StreamQueue q(2);
   ASSERT_TRUE(q.BeginProducing());

@@ -10,12 +10,10 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
-#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <thread>
 
-#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "tests/server/server_fixture.h"
 #include "tests/server/steer_client.h"
@@ -307,18 +305,10 @@ TEST_F(SteerTest, LimitsEndOrRefuseSessions) {
     *r.mutable_input() = SteerInputAt(0, 1.0, i + 1);
     flood.raw.push_back(r);
   }
-  // The idle session's worker returns to the pool just after its stream ends
-  // (it releases its captures after the status is sent), so on a busy
-  // machine the next session can still meet "workers are busy": a client
-  // retries that, as the message says.
-  SteerResult flooded = RunSteer(*stub_, flood);
-  for (int retry = 0;
-       retry < 5 && absl::StrContains(flooded.status.error_message(),
-                                      "steering workers are busy");
-       ++retry) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    flooded = RunSteer(*stub_, flood);
-  }
+  // The idle session's worker counts as free before its stream ends
+  // (WorkerPool::ReleaseCurrentTask), so this session is never refused for
+  // it ("all 1 steering workers are busy": seen once before that).
+  const SteerResult flooded = RunSteer(*stub_, flood);
   EXPECT_EQ(flooded.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_THAT(flooded.status.error_message(),
               ::testing::HasSubstr("--max-steer-input-hz"));
