@@ -37,11 +37,10 @@ bool SteerInbox::Admit(Clock::time_point now) {
     return true;
   }
   if (error_.ok()) {
-    error_ = absl::ResourceExhaustedError(
-        absl::StrCat("inputs arrive faster than this server accepts: at most ",
-                     max_hz_,
-                     " messages per second on average, in bursts of at most ",
-                     max_hz_, " (--max-steer-input-hz)"));
+    error_ = absl::ResourceExhaustedError(absl::StrCat(
+        "inputs arrive faster than this server accepts: at most ", max_hz_,
+        " messages per second on average, in bursts of at most ", max_hz_,
+        " (--max-steer-input-hz)"));
   }
   cv_.notify_all();
   return false;
