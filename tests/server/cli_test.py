@@ -151,19 +151,16 @@ class CliTest(unittest.TestCase):
     def test_a_path_longer_than_a_server_takes_gets_a_units_warning(self):
         # From a server's default limit (200 m) on: a drawing in centimetres
         # (583 m of motion came from a 5 m drawing without a word).
-        long_path = os.path.join(WORK, "cm.csv")
-        with open(long_path, "w") as f:
-            f.write("0,0\n0,300\n")
-        r = run("synth", "--graph", GRAPH, "--path", long_path, "--max-motion", "2",
-                "--out", os.path.join(WORK, "cm.bvh"))
+        def synth_line(metres):
+            path = os.path.join(WORK, "line%d.csv" % metres)
+            with open(path, "w") as f:
+                f.write("0,0\n0,%d\n" % metres)
+            return run("synth", "--graph", GRAPH, "--path", path, "--max-motion", "2",
+                       "--out", os.path.join(WORK, "line%d.bvh" % metres))
+        r = synth_line(300)
         self.assertIn("warning: the path is 300 m long (coordinates are metres", r.stderr)
         self.assertIn("takes 200 m by default (--max-path-length-m)", r.stderr)
-        short_path = os.path.join(WORK, "m.csv")
-        with open(short_path, "w") as f:
-            f.write("0,0\n0,150\n")
-        r = run("synth", "--graph", GRAPH, "--path", short_path, "--max-motion", "2",
-                "--out", os.path.join(WORK, "m.bvh"))
-        self.assertNotIn("coordinates are metres", r.stderr)
+        self.assertNotIn("coordinates are metres", synth_line(150).stderr)
 
     def test_cost_to_go_changes_the_search_and_still_reaches_the_end(self):
         _, plain = self.synth("--figure-eight", "3")
