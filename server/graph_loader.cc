@@ -238,6 +238,9 @@ absl::StatusOr<MotionGraph> BuildOrLoadCached(const GraphLoadOptions& o,
   for (const std::string& w : built.report.warnings) {
     Log(o, absl::StrCat("graph ", spec.name, ": warning: ", w));
   }
+  for (const std::string& b : built.report.bridge_pairs) {
+    Log(o, absl::StrCat("graph ", spec.name, ": bridges: ", b));
+  }
   fs::create_directories(o.cache_dir, ec);
   if (absl::Status s = WriteGraphFile(cache_file, built.graph); !s.ok()) {
     Log(o, absl::StrCat("graph ", spec.name,

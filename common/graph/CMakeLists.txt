@@ -24,6 +24,7 @@ motiongraph_common_library(motiongraph_graph
   distance_map.cc
   distance_tile.cc
   graph_assembly.cc
+  graph_bridges.cc
   graph_build.cc
   graph_build_stages.cc
   graph_file.cc

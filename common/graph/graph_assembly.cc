@@ -225,8 +225,13 @@ absl::Status ConnectEdges(BuildState& s) {
 absl::Status PruneGraph(BuildState& s) {
   std::vector<char> keep_node(s.nodes.size(), 0);
   SccResult scc;
-  const int keep =
-      LargestComponent(s, std::vector<char>(s.edges.size(), 1), &scc);
+  // Bridges (graph_bridges.cc) join no component: they are kept where both
+  // their nodes are, and change nothing else.
+  std::vector<char> not_bridge(s.edges.size(), 1);
+  for (std::size_t i = s.first_transition_edge; i < s.edges.size(); ++i)
+    not_bridge[i] = !s.transitions[i - s.first_transition_edge].bridge;
+  const int keep = LargestComponent(s, not_bridge, &scc);
+  s.report.dead_end_nodes = s.report.sink_nodes = 0;
   s.report.components = scc.num_components;
   const std::vector<std::string>& labels = *s.clip_labels;
   const bool several_labels =
@@ -276,6 +281,7 @@ absl::Status BlendTransitions(BuildState& s) {
       gt.distance = r.distance;
       gt.rms_m = std::sqrt(r.distance / s.window_weight);
       gt.align = r.align;
+      gt.bridge = r.bridge;
       gt.pool_begin = db.num_frames() + static_cast<int>(blend.size()) * k;
       e.transition = static_cast<int>(parts.transitions.size());
       e.pool_begin = gt.pool_begin;

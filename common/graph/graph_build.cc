@@ -171,8 +171,8 @@ std::span<const BuildStage> GraphStages() {
   static constexpr BuildStage kStages[] = {
       {"accept", AcceptCandidates}, {"align", AlignTransitions},
       {"nodes", PlaceNodes},        {"edges", ConnectEdges},
-      {"prune", PruneGraph},        {"blend", BlendTransitions},
-      {"assemble", AssembleGraph},
+      {"prune", PruneGraph},        {"bridge", BridgeKinds},
+      {"blend", BlendTransitions},  {"assemble", AssembleGraph},
   };
   return kStages;
 }

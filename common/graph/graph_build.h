@@ -63,6 +63,17 @@ struct GraphBuildOptions {
   // pair), keep only the best: valleys of the map hold runs of near-identical
   // minima a few frames apart. 0: keep all.
   double min_transition_spacing_s = 0.2;
+  // Motion kinds (clip labels) whose kept clips no accepted transition joins
+  // get up to this many bridges between them (GraphTransition::bridge, both
+  // directions each): the closest local minima above the threshold between
+  // kept stretches of the two kinds, spaced as above, with an RMS point
+  // distance of at most bridge_max_rms_m (metres; looser than the automatic
+  // threshold's quality ceiling, ThresholdSelectOptions::max_rms_m, as a
+  // rougher switch between kinds beats none). Bridges are left out of pruning
+  // and of every locomotion core; a walk uses them only where its path asks
+  // for one kind and then the other. 0: none.
+  int bridges_per_kind_pair = 32;
+  double bridge_max_rms_m = 0.2;
   // (stage, fraction done in [0, 1]) from the calling thread.
   std::function<void(absl::string_view, double)> progress;
   // Checked during the distance map and between stages: once true, the build
@@ -88,8 +99,12 @@ struct GraphBuildReport {
   int tiles = 0;
   int local_minima = 0;
   int accepted = 0;
-  // Two per accepted minimum (both directions).
+  // Two per accepted minimum (both directions), bridges included.
   int transitions = 0;
+  // Bridge transitions kept (GraphBuildOptions::bridges_per_kind_pair), and
+  // one line per pair of kinds that needed them: how many, their RMS.
+  int bridges = 0;
+  std::vector<std::string> bridge_pairs;
   int nodes_before = 0, edges_before = 0;
   int nodes_after = 0, edges_after = 0;
   int components = 0;

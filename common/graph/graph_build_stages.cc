@@ -31,12 +31,11 @@ double MaxDistance(const BuildState& s) {
   return r * r * s.window_weight;
 }
 
-// Greedy non-maximum suppression, best first (ties by (a, b) for
-// determinism): of minima closer than `r` frames in both window starts and
-// between the same two clips, only the best stays.
+}  // namespace
+
 std::vector<Candidate> SpaceOut(const ClipDatabase& db,
-                                const std::vector<Candidate>& accepted, int r) {
-  std::vector<Candidate> order = accepted;
+                                const std::vector<Candidate>& minima, int r) {
+  std::vector<Candidate> order = minima;
   std::stable_sort(order.begin(), order.end(),
                    [](const Candidate& x, const Candidate& y) {
                      return x.distance < y.distance;
@@ -56,10 +55,37 @@ std::vector<Candidate> SpaceOut(const ClipDatabase& db,
   return kept;
 }
 
-}  // namespace
+int SpacingFrames(const BuildState& s) {
+  return std::max(
+      1, static_cast<int>(std::lround(s.options->min_transition_spacing_s *
+                                      s.db->frame_rate_hz())));
+}
 
 bool ThresholdIsLocal(const GraphBuildOptions& o) {
   return o.accept == AcceptRule::kMaxRms;
+}
+
+double MaxAlignedDistance(const BuildState& s) {
+  const GraphBuildOptions& o = *s.options;
+  const double bridge = o.bridges_per_kind_pair > 0 ? o.bridge_max_rms_m : 0;
+  return std::max(MaxDistance(s), bridge * bridge * s.window_weight);
+}
+
+bool AlignBothWays(const BuildState& s, const Candidate& c,
+                   PlanarTransform& forward, PlanarTransform& backward) {
+  if (s.aligned.empty()) {
+    forward = Align(s, c.a, c.b).transform;
+    backward = Align(s, c.b, c.a).transform;
+    return true;
+  }
+  auto it = std::lower_bound(s.aligned.begin(), s.aligned.end(), c,
+                             [](const AlignedMinimum& m, const Candidate& x) {
+                               return ByAB(m.minimum, x);
+                             });
+  if (it == s.aligned.end() || !(it->minimum == c)) return false;
+  forward = it->forward;
+  backward = it->backward;
+  return true;
 }
 
 absl::Status ComputeClouds(BuildState& s) {
@@ -99,7 +125,8 @@ absl::Status FindCandidates(BuildState& s) {
 
 absl::Status AlignMinima(BuildState& s) {
   const bool local = ThresholdIsLocal(*s.options);
-  const double max_d = MaxDistance(s);
+  // Bridges (graph_bridges.cc) may use minima above the threshold.
+  const double max_d = MaxAlignedDistance(s);
   s.aligned.clear();
   for (const Candidate& c : s.map.local_minima) {
     if (!local || c.distance <= max_d) s.aligned.push_back({c, {}, {}});
@@ -137,12 +164,8 @@ absl::Status AcceptCandidates(BuildState& s) {
         static_cast<std::size_t>(std::ceil(o.keep_fraction * accepted.size())));
     std::sort(accepted.begin(), accepted.end(), ByAB);
   }
-  if (o.min_transition_spacing_s > 0 && accepted.size() > 1) {
-    const int r =
-        std::max(1, static_cast<int>(std::lround(o.min_transition_spacing_s *
-                                                 s.db->frame_rate_hz())));
-    accepted = SpaceOut(*s.db, accepted, r);
-  }
+  if (o.min_transition_spacing_s > 0 && accepted.size() > 1)
+    accepted = SpaceOut(*s.db, accepted, SpacingFrames(s));
   // The automatic threshold, and why clips would be dropped
   // (threshold_select.h).
   const ClipDatabase& db = *s.db;
@@ -179,21 +202,8 @@ absl::Status AlignTransitions(BuildState& s) {
     for (std::size_t i = begin; i < end; ++i) {
       const Candidate& c = s.accepted[i];
       PlanarTransform forward, backward;
-      if (!s.aligned.empty()) {
-        // Alignments computed by the shards, found by (a, b).
-        auto it =
-            std::lower_bound(s.aligned.begin(), s.aligned.end(), c,
-                             [](const AlignedMinimum& m, const Candidate& x) {
-                               return ByAB(m.minimum, x);
-                             });
-        found[i] = it != s.aligned.end() && it->minimum == c;
-        if (!found[i]) continue;
-        forward = it->forward;
-        backward = it->backward;
-      } else {
-        forward = Align(s, c.a, c.b).transform;
-        backward = Align(s, c.b, c.a).transform;
-      }
+      found[i] = AlignBothWays(s, c, forward, backward);
+      if (!found[i]) continue;
       s.transitions[2 * i] = RawTransition{c.a, c.b, c.distance, forward};
       s.transitions[2 * i + 1] = RawTransition{c.b, c.a, c.distance, backward};
     }

@@ -9,6 +9,8 @@
 //   nodes         transition points per clip, long segments split
 //   edges         clip segments between nodes, then transitions
 //   prune         strongly connected components, per label set (Kovar §3.4)
+//   bridge        transitions above the threshold between kinds no kept
+//                 transition joins (then nodes, edges and prune again)
 //   blend         the k blended frames of every kept transition (§3.3)
 //   assemble      labels, clips and the validated MotionGraph
 //
@@ -57,6 +59,8 @@ struct RawTransition {
   int a = 0, b = 0;
   double distance = 0;
   PlanarTransform align;
+  // Added by "bridge" (GraphTransition::bridge).
+  bool bridge = false;
 };
 
 struct BuildState {
@@ -123,6 +127,8 @@ absl::Status AlignTransitions(BuildState& s);
 absl::Status PlaceNodes(BuildState& s);
 absl::Status ConnectEdges(BuildState& s);
 absl::Status PruneGraph(BuildState& s);
+// graph_bridges.cc.
+absl::Status BridgeKinds(BuildState& s);
 absl::Status BlendTransitions(BuildState& s);
 absl::Status AssembleGraph(BuildState& s);
 
@@ -134,6 +140,24 @@ ThresholdSelectInput ThresholdInput(const BuildState& s);
 // Whether the accept rule lets a shard drop minima before merging (a fixed
 // RMS threshold decides each minimum alone; "best X%" needs them all).
 bool ThresholdIsLocal(const GraphBuildOptions& o);
+
+// With a local threshold, the largest D a minimum may have to be used: the
+// threshold's, or a bridge's (GraphBuildOptions::bridge_max_rms_m).
+double MaxAlignedDistance(const BuildState& s);
+
+// The alignments of minimum `c`'s two transitions: computed, or in a merge
+// found in s.aligned (false if the shards did not align it).
+bool AlignBothWays(const BuildState& s, const Candidate& c,
+                   PlanarTransform& forward, PlanarTransform& backward);
+
+// Greedy non-maximum suppression, best first (ties by (a, b) for
+// determinism): of minima closer than `r` frames in both window starts and
+// between the same two clips, only the best stays; sorted by (a, b).
+std::vector<Candidate> SpaceOut(const ClipDatabase& db,
+                                const std::vector<Candidate>& minima, int r);
+
+// GraphBuildOptions::min_transition_spacing_s in frames (at least 1).
+int SpacingFrames(const BuildState& s);
 
 // Checks the options against `db` (CheckGraphBuildOptions) and starts a
 // state: inputs, k, the window weight, the report's header.

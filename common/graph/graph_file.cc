@@ -170,6 +170,33 @@ absl::Status ReadFootContacts(Reader& r, FootContactTable* t) {
   return r.Vec(&t->flags);
 }
 
+// Bridge transitions (version 3): their indices into the transitions,
+// ascending.
+void WriteBridges(Writer& w, const std::vector<GraphTransition>& transitions) {
+  std::vector<std::int32_t> bridges;
+  for (std::size_t t = 0; t < transitions.size(); ++t) {
+    if (transitions[t].bridge) bridges.push_back(static_cast<std::int32_t>(t));
+  }
+  w.Vec(bridges);
+}
+
+// Reads what WriteBridges wrote and marks those transitions.
+absl::Status ReadBridges(Reader& r, std::vector<GraphTransition>& transitions) {
+  std::vector<std::int32_t> bridges;
+  MG_RETURN_IF_ERROR(r.Vec(&bridges));
+  std::int32_t previous = -1;
+  for (std::int32_t t : bridges) {
+    if (t <= previous || t >= static_cast<std::int32_t>(transitions.size())) {
+      return r.Corrupt(absl::StrCat("bridge transition ", t,
+                                    " is out of order or not among the ",
+                                    transitions.size(), " transitions"));
+    }
+    transitions[t].bridge = true;
+    previous = t;
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 std::string SerializeGraph(const MotionGraph& graph) {
@@ -223,6 +250,7 @@ std::string SerializeGraph(const MotionGraph& graph) {
     w.Pod<float>(e.end_yaw_rad);
   }
   WriteFootContacts(w, p.foot_contacts);
+  WriteBridges(w, p.transitions);
   std::string& file = w.bytes();
   const std::uint64_t payload_size = file.size() - kHeader;
   const std::uint64_t checksum =
@@ -245,11 +273,12 @@ absl::StatusOr<MotionGraph> ParseGraph(absl::string_view bytes,
   std::uint32_t version = 0;
   std::uint64_t size = 0;
   MG_RETURN_IF_ERROR(head.Pod(&version));
-  if (version != kGraphFileVersion) {
+  if (version < kOldestGraphFileVersion || version > kGraphFileVersion) {
     return absl::InvalidArgumentError(
         absl::StrCat(label, ": graph file format version ", version,
-                     "; this build reads version ", kGraphFileVersion,
-                     version < kGraphFileVersion
+                     "; this build reads versions ", kOldestGraphFileVersion,
+                     " to ", kGraphFileVersion,
+                     version < kOldestGraphFileVersion
                          ? " (the file has no foot contacts): rebuild it with "
                            "`motiongraph build`"
                          : ": rebuild the graph with this build's "
@@ -341,6 +370,7 @@ absl::StatusOr<MotionGraph> ParseGraph(absl::string_view bytes,
     }
   }
   MG_RETURN_IF_ERROR(ReadFootContacts(r, &p.foot_contacts));
+  if (version >= 3) MG_RETURN_IF_ERROR(ReadBridges(r, p.transitions));
   if (!r.done()) return r.Corrupt("unexpected bytes after the last section");
   absl::StatusOr<MotionGraph> g = MotionGraph::FromParts(std::move(p));
   if (!g.ok()) return r.Corrupt(g.status().message());

@@ -19,8 +19,11 @@
 
 namespace motiongraph {
 
-// 2: foot contacts (a section after the edges).
-inline constexpr std::uint32_t kGraphFileVersion = 2;
+// 2: foot contacts (a section after the edges). 3: bridge transitions (a
+// section after the contacts); version 2 files are still read, as graphs
+// without bridges.
+inline constexpr std::uint32_t kGraphFileVersion = 3;
+inline constexpr std::uint32_t kOldestGraphFileVersion = 2;
 
 // Serialises a graph to bytes.
 std::string SerializeGraph(const MotionGraph& graph);

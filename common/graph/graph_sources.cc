@@ -345,6 +345,8 @@ std::string DescribeBuild(const GraphSourceOptions& s,
   absl::StrAppendFormat(&out, "max_segment_s: %.6g\n", b.max_segment_s);
   absl::StrAppendFormat(&out, "min_transition_spacing_s: %.6g\n",
                         b.min_transition_spacing_s);
+  absl::StrAppendFormat(&out, "bridges: %d per pair of kinds, rms <= %.6g m\n",
+                        b.bridges_per_kind_pair, b.bridge_max_rms_m);
   absl::StrAppendFormat(
       &out, "alignment: %s\n",
       b.alignment == Alignment::kOptimal ? "optimal" : "first_frame");

@@ -49,6 +49,11 @@ struct GraphTransition {
   PlanarTransform
       align;  // moves the destination clip onto the source clip's coordinates
   int pool_begin = 0;  // its k blended frames
+  // A bridge between two motion kinds that no transition under the threshold
+  // joins (GraphBuildOptions::bridges_per_kind_pair): above the threshold,
+  // left out of every locomotion core, used only by walks whose path asks for
+  // one kind and then the other (usable_edges.h).
+  bool bridge = false;
 };
 
 struct GraphNode {
@@ -136,6 +141,11 @@ class MotionGraph {
   const std::string& build_info() const { return p_.build_info; }
   const FootContactTable& foot_contacts() const { return p_.foot_contacts; }
   const Parts& parts() const { return p_; }
+  // Whether edge `e` is a bridge transition (GraphTransition::bridge).
+  bool IsBridge(const GraphEdge& e) const {
+    return e.kind == EdgeKind::kTransition &&
+           p_.transitions[e.transition].bridge;
+  }
 
   // Frames played by segment edges, over all database frames (the share of
   // motion kept).

@@ -119,7 +119,8 @@ GraphCheck CheckGraphFollowing(const PreparedGraph& g,
         "no walk on this graph leads from ",
         absl::StrJoin(apart, ", nor from "),
         ": a path labelled one kind and then the other plays the first kind "
-        "on (each alone is served); loosen --threshold to connect them"));
+        "on (each alone is served); loosen --threshold to connect them, or "
+        "allow bridges between them (--bridges, --bridge-max-rms)"));
   }
   return check;
 }

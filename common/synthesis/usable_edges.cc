@@ -73,14 +73,15 @@ std::vector<std::uint8_t> LocomotionNodes(const MotionGraph& g,
 }
 
 // The largest strongly connected component (by segment frames) of the edges
-// `use` admits, as one flag per edge; empty when there is none.
+// `use` admits, bridges never (GraphTransition::bridge), as one flag per edge;
+// empty when there is none.
 std::vector<std::uint8_t> LargestComponentEdges(
     const MotionGraph& g, const std::function<bool(const GraphEdge&)>& use) {
   const auto edges = g.edges();
   std::vector<FramedEdge> framed;
   std::vector<int> ids;
   for (std::size_t e = 0; e < edges.size(); ++e) {
-    if (!use(edges[e])) continue;
+    if (g.IsBridge(edges[e]) || !use(edges[e])) continue;
     framed.push_back(
         {edges[e].from, edges[e].to,
          edges[e].kind == EdgeKind::kSegment ? edges[e].num_frames : 0});
@@ -132,7 +133,7 @@ std::vector<std::uint8_t> KindCore(const MotionGraph& g,
 
 // The cores `core` (the graph-wide one) and `kinds` (each kind's, as flags per
 // edge, empty for none) joined, with every edge between moving nodes of two
-// of them: the edges a search with path labels may use.
+// of them, bridges included: the edges a search with path labels may use.
 std::vector<std::uint8_t> JoinCores(
     const MotionGraph& g, const std::vector<std::uint8_t>& moving,
     std::vector<std::uint8_t> core,

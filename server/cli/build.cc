@@ -252,6 +252,8 @@ void PrintGraphSummary(const std::string& out, const GraphBuildReport& r,
   }
   for (const std::string& d : r.dropped_clips)
     std::printf("  dropped: %s\n", d.c_str());
+  for (const std::string& b : r.bridge_pairs)
+    std::printf("  bridges: %s\n", b.c_str());
 }
 
 void PrintGraphCheck(MotionGraph graph) {
@@ -370,6 +372,14 @@ void AddBuildInputOptions(CLI::App* cmd, BuildInputArgs& a) {
   cmd->add_option(
          "--transition-spacing", a.build.min_transition_spacing_s,
          "Keep only the best of minima closer than this (s) in both clips")
+      ->capture_default_str();
+  cmd->add_option("--bridges", a.build.bridges_per_kind_pair,
+                  "Bridge transitions (each way) between two labels that no "
+                  "transition under the threshold joins, used only by paths "
+                  "asking for one and then the other; 0 for none")
+      ->capture_default_str();
+  cmd->add_option("--bridge-max-rms", a.build.bridge_max_rms_m,
+                  "Largest RMS point distance of a bridge (m)")
       ->capture_default_str();
   cmd->add_flag("--no-prune", a.no_prune,
                 "Keep every component (for inspection only)");

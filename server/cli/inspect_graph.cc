@@ -32,18 +32,32 @@ std::vector<int> KeptFramesPerClip(const MotionGraph& g) {
   return kept;
 }
 
-// RMS point distance of the graph's transitions (metres; 0 without any): how
-// rough its blends may be, and in effect the threshold the build chose.
+// RMS point distance of the graph's transitions (metres; 0 without any), the
+// bridges between kinds apart: how rough its blends may be, and in effect the
+// threshold the build chose.
 struct TransitionSpread {
   double median_m = 0, max_m = 0;
+  int bridges = 0;
+  double bridge_min_m = 0, bridge_max_m = 0;
 };
 TransitionSpread SpreadOf(const MotionGraph& g) {
+  TransitionSpread out;
   std::vector<double> rms;
   rms.reserve(g.transitions().size());
-  for (const GraphTransition& t : g.transitions()) rms.push_back(t.rms_m);
-  if (rms.empty()) return {};
-  const double largest = *std::max_element(rms.begin(), rms.end());
-  return {ValueAtRank(rms, rms.size() / 2), largest};
+  for (const GraphTransition& t : g.transitions()) {
+    if (!t.bridge) {
+      rms.push_back(t.rms_m);
+      continue;
+    }
+    out.bridge_min_m =
+        out.bridges == 0 ? t.rms_m : std::min(out.bridge_min_m, t.rms_m);
+    out.bridge_max_m = std::max(out.bridge_max_m, t.rms_m);
+    ++out.bridges;
+  }
+  if (rms.empty()) return out;
+  out.max_m = *std::max_element(rms.begin(), rms.end());
+  out.median_m = ValueAtRank(rms, rms.size() / 2);
+  return out;
 }
 
 std::string LabelName(const MotionGraph& g, int label) {
@@ -70,6 +84,12 @@ void PrintText(const std::string& path, const MotionGraph& g) {
   std::printf(
       "  transitions' RMS point distance: median %.3f m, largest %.3f m\n",
       spread.median_m, spread.max_m);
+  if (spread.bridges > 0) {
+    std::printf(
+        "  bridges between kinds no transition joins: %d, RMS %.3f-%.3f m "
+        "(used only by paths asking for one kind and then the other)\n",
+        spread.bridges, spread.bridge_min_m, spread.bridge_max_m);
+  }
   // Labels with their clips (the unlabelled clips' label is the empty name).
   std::map<int, int> clips_per_label;
   for (const GraphClip& c : g.clips()) ++clips_per_label[c.label];
@@ -136,6 +156,7 @@ void WriteJson(const std::string& path, const MotionGraph& g, JsonWriter& w) {
   w.Key("median").Number(spread.median_m);
   w.Key("max").Number(spread.max_m);
   w.EndObject();
+  w.Key("bridges").Int(spread.bridges);
   w.Key("clips").BeginArray();
   for (std::size_t i = 0; i < g.clips().size(); ++i) {
     const GraphClip& c = g.clips()[i];

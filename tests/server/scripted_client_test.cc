@@ -150,8 +150,10 @@ TEST_F(ScriptedClientTest, PythonClientFollowsAPathFileOfYourOwn) {
   EXPECT_EQ(labelled.exit_code, 0) << labelled.output;
   EXPECT_THAT(labelled.output, ::testing::HasSubstr("outcome: reached_end"));
   // A run asked for is run (it was walked, every frame a mismatch: walk-run's
-  // walks never blend into its runs); walk then run cannot be, and the
-  // frames it could not serve arrive in the summary and are printed.
+  // walks never blend into its runs under the threshold), and so is walk then
+  // run, over the graph's bridges between the two; kept to the walks
+  // (--labels walk), the run cannot be served, and the frames that played
+  // another kind arrive in the summary and are printed.
   ASSERT_OK(
       WriteFileAtomically(dir.File("run.csv"), "x,z,label\n0,0\n0,10,run\n"));
   const CommandResult run = Python("path " + dir.File("run.csv"));
@@ -161,7 +163,13 @@ TEST_F(ScriptedClientTest, PythonClientFollowsAPathFileOfYourOwn) {
   ASSERT_OK(WriteFileAtomically(dir.File("then-run.csv"),
                                 "x,z,label\n0,0\n0,3,walk\n0,6,run\n"));
   const CommandResult then_run = Python("path " + dir.File("then-run.csv"));
+  EXPECT_EQ(then_run.exit_code, 0) << then_run.output;
+  EXPECT_THAT(then_run.output, ::testing::HasSubstr("outcome: reached_end"));
   EXPECT_THAT(then_run.output,
+              ::testing::Not(::testing::HasSubstr("labels: ")));
+  const CommandResult walks_only =
+      Python("path " + dir.File("then-run.csv") + " --labels walk");
+  EXPECT_THAT(walks_only.output,
               ::testing::ContainsRegex("labels: [1-9][0-9]* of [0-9]+ frames "
                                        "played another kind"));
   ASSERT_OK(WriteFileAtomically(dir.File("swim.csv"),

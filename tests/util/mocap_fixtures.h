@@ -32,6 +32,10 @@ inline absl::StatusOr<GraphSources> Subject16(const std::string& glob,
 inline constexpr const char* kWalkClips =
     "16_1[1-9],16_2[0-9],16_3[0-2],16_47,16_58";
 
+// The clips of the server's default graph `walk-run` (server/graph_loader.h).
+inline constexpr const char* kWalkRunClips =
+    "16_1[1-9],16_2[0-9],16_3[0-2],16_3[5-9],16_4[0-9],16_5[0-6],16_58";
+
 }  // namespace motiongraph::testing
 
 #endif  // MOTIONGRAPH_TESTS_UTIL_MOCAP_FIXTURES_H_

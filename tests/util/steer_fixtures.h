@@ -14,13 +14,10 @@
 #include "common/graph/graph_build.h"
 #include "common/graph/graph_sources.h"
 #include "common/synthesis/steering.h"
+#include "tests/util/mocap_fixtures.h"
 #include "tests/util/test_util.h"
 
 namespace motiongraph::testing {
-
-// The clips of the server's default graph `walk-run` (server/graph_loader.h).
-inline constexpr const char* kWalkRunClips =
-    "16_1[1-9],16_2[0-9],16_3[0-2],16_3[5-9],16_4[0-9],16_5[0-6],16_58";
 
 // Subject 16 clips matching `glob` at `fps`, labelled with
 // deploy/graphs/subject16.labels (`labels_file`), built with the defaults.

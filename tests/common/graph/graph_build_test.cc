@@ -150,7 +150,7 @@ TEST_F(GraphBuildTest, ReportTimesEveryStageUnderItsName) {
   }
   EXPECT_EQ(names, (std::vector<std::string>{"clouds", "distance map", "accept",
                                              "align", "nodes", "edges", "prune",
-                                             "blend", "assemble"}));
+                                             "bridge", "blend", "assemble"}));
   EXPECT_LE(sum, b.report.total_s + 1e-9);
   EXPECT_GT(b.report.StageSeconds("distance map"), 0);
   EXPECT_EQ(b.report.StageSeconds("no such stage"), 0);

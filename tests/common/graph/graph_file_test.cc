@@ -124,8 +124,75 @@ TEST_F(GraphFileTest, OlderVersionAsksForARebuild) {
   EXPECT_STATUS(ParseGraph(old, "old.mgraph"),
                 absl::StatusCode::kInvalidArgument,
                 "old.mgraph: graph file format version 1; this build reads "
-                "version 2 (the file has no foot contacts): rebuild it with "
-                "`motiongraph build`");
+                "versions 2 to 3 (the file has no foot contacts): rebuild it "
+                "with `motiongraph build`");
+  std::string newer = *bytes_;
+  newer[8] = 4;
+  EXPECT_STATUS(ParseGraph(newer, "new.mgraph"),
+                absl::StatusCode::kInvalidArgument,
+                "new.mgraph: graph file format version 4; this build reads "
+                "versions 2 to 3: rebuild the graph with this build's");
+}
+
+// The file's bytes with its payload's last `drop` bytes cut and `append`
+// added, version `version`, payload size and checksum made to match.
+std::string Repacked(std::string b, std::size_t drop, const std::string& append,
+                     std::uint32_t version) {
+  const std::size_t header = 8 + 4 + 8;
+  std::string payload = b.substr(header, b.size() - header - 8);
+  payload.resize(payload.size() - drop);
+  payload += append;
+  const std::uint64_t size = payload.size();
+  const std::uint64_t sum = Fnv1a64(payload);
+  std::string out = b.substr(0, header) + payload;
+  std::memcpy(out.data() + 8, &version, 4);
+  std::memcpy(out.data() + 12, &size, 8);
+  out.append(reinterpret_cast<const char*>(&sum), 8);
+  return out;
+}
+
+// Version 2 files (before bridges) are still read, as graphs without bridges:
+// the same graph as the version 3 file of it.
+TEST_F(GraphFileTest, VersionTwoIsReadWithoutBridges) {
+  ASSERT_OK_AND_ASSIGN(MotionGraph now, ParseGraph(*bytes_));
+  // Version 3 ends with the bridge list: here an empty one (a count of 0).
+  ASSERT_OK_AND_ASSIGN(MotionGraph v2,
+                       ParseGraph(Repacked(*bytes_, 4, "", 2), "v2.mgraph"));
+  EXPECT_EQ(SerializeGraph(v2), *bytes_);
+  for (const GraphTransition& t : v2.transitions()) EXPECT_FALSE(t.bridge);
+  EXPECT_EQ(v2.edges().size(), now.edges().size());
+}
+
+// Bridge transitions survive the file; a bridge list out of order or naming
+// no transition is corruption.
+TEST_F(GraphFileTest, BridgesRoundTripAndBadBridgeListsAreCorruption) {
+  ASSERT_OK_AND_ASSIGN(MotionGraph g, ParseGraph(*bytes_));
+  ASSERT_GE(g.transitions().size(), 3u);
+  MotionGraph::Parts parts = g.parts();
+  parts.transitions[0].bridge = true;
+  parts.transitions[2].bridge = true;
+  ASSERT_OK_AND_ASSIGN(MotionGraph bridged,
+                       MotionGraph::FromParts(std::move(parts)));
+  ASSERT_OK_AND_ASSIGN(MotionGraph back,
+                       ParseGraph(SerializeGraph(bridged), "b.mgraph"));
+  for (std::size_t t = 0; t < back.transitions().size(); ++t)
+    EXPECT_EQ(back.transitions()[t].bridge, t == 0 || t == 2) << t;
+  int bridge_edges = 0;
+  for (const GraphEdge& e : back.edges()) bridge_edges += back.IsBridge(e);
+  EXPECT_GE(bridge_edges, 2);
+  auto list = [](std::vector<std::int32_t> ids) {
+    const std::uint32_t n = static_cast<std::uint32_t>(ids.size());
+    std::string out(reinterpret_cast<const char*>(&n), 4);
+    out.append(reinterpret_cast<const char*>(ids.data()), 4 * ids.size());
+    return out;
+  };
+  const std::int32_t past = static_cast<std::int32_t>(g.transitions().size());
+  for (const std::vector<std::int32_t>& bad :
+       {std::vector<std::int32_t>{2, 0}, {1, 1}, {-1}, {past}}) {
+    EXPECT_STATUS(ParseGraph(Repacked(*bytes_, 4, list(bad), 3), "b.mgraph"),
+                  absl::StatusCode::kDataLoss,
+                  "is out of order or not among the");
+  }
 }
 
 TEST_F(GraphFileTest, ConsistentChecksumButInconsistentContentIsDataLoss) {
@@ -199,12 +266,13 @@ TEST_F(GraphFileTest, HugeCountWithAValidChecksumIsRefusedBeforeAllocating) {
 // made MotionGraph::FromParts wrap the angle by 2π steps forever. The last
 // edge's end_yaw_rad is the 4 bytes before the foot contacts section (10
 // doubles, a point count, 9 bytes per point, the frame count, a flag count and
-// one byte per flag).
+// one byte per flag) and the bridge list.
 TEST_F(GraphFileTest, HugeEdgeHeadingIsCorruptionNotAHang) {
   ASSERT_OK_AND_ASSIGN(MotionGraph g, ParseGraph(*bytes_));
   const FootContactTable& t = g.foot_contacts();
+  // And the bridge list after them: a count of 0 here.
   const std::size_t contacts =
-      10 * 8 + 4 + 9 * t.points.size() + 4 + 4 + t.flags.size();
+      10 * 8 + 4 + 9 * t.points.size() + 4 + 4 + t.flags.size() + 4;
   for (const float yaw : {1e30f, std::numeric_limits<float>::infinity(),
                           std::numeric_limits<float>::quiet_NaN()}) {
     std::string b = *bytes_;

@@ -11,6 +11,7 @@
 #include "common/graph/graph_sources.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/util/mocap_fixtures.h"
 #include "tests/util/test_util.h"
 
 namespace motiongraph {
@@ -19,8 +20,9 @@ namespace {
 using ::testing::HasSubstr;
 
 // Subject 16's clips matching `glob` at 30 Hz, built with the automatic
-// threshold, ready for synthesis.
-PreparedGraph Graph(const std::string& glob, bool mirror) {
+// threshold and `bridges` per pair of kinds, ready for synthesis.
+PreparedGraph Graph(const std::string& glob, bool mirror,
+                    int bridges = GraphBuildOptions{}.bridges_per_kind_pair) {
   GraphSourceOptions o;
   o.data_dir = testing::DataPath("16");
   o.clip_glob = glob;
@@ -30,6 +32,7 @@ PreparedGraph Graph(const std::string& glob, bool mirror) {
   EXPECT_TRUE(src.ok()) << src.status();
   GraphBuildOptions build;
   build.accept = AcceptRule::kAuto;
+  build.bridges_per_kind_pair = bridges;
   auto built = BuildMotionGraph(*src->db, src->clip_labels, build);
   EXPECT_TRUE(built.ok()) << built.status();
   return PrepareGraph(std::move(built->graph));
@@ -72,10 +75,12 @@ TEST(GraphCheckTest, LeftTurnsOnlyAreToldToMirrorAndFollowMirrored) {
       << absl::StrJoin(mirrored.warnings, "\n");
 }
 
-// Walks and runs that never blend (as in the server's `walk-run`): each is
-// followed, and the check says a path cannot ask for one after the other.
-TEST(GraphCheckTest, KindsThatNeverMeetAreNamed) {
-  const GraphCheck check = Check(Graph("16_1[5-9],16_3[5-9]", true));
+// Walks and runs that never blend under the threshold (as in the server's
+// `walk-run`): without bridges each is followed, and the check says a path
+// cannot ask for one after the other; with the default bridges it can.
+TEST(GraphCheckTest, KindsThatNeverMeetAreNamedUnlessBridged) {
+  constexpr const char* kWalksAndRuns = "16_1[5-9],16_3[5-9]";
+  const GraphCheck check = Check(Graph(kWalksAndRuns, true, /*bridges=*/0));
   std::printf("[check] %s\n", DescribeGraphCheck(check).c_str());
   for (const GraphCheckRow& r : check.rows) EXPECT_TRUE(r.ok) << r.path;
   ASSERT_EQ(check.warnings.size(), 1u) << absl::StrJoin(check.warnings, "\n");
@@ -83,6 +88,16 @@ TEST(GraphCheckTest, KindsThatNeverMeetAreNamed) {
               HasSubstr("no walk on this graph leads from walk to run, nor "
                         "from run to walk"));
   EXPECT_THAT(check.warnings[0], HasSubstr("loosen --threshold"));
+  EXPECT_THAT(check.warnings[0], HasSubstr("--bridge-max-rms"));
+  // Their closest pairs above the threshold all blend roughly (a joint turns
+  // faster than it does in the source): still no bridge, still the warning.
+  const GraphCheck rough = Check(Graph(kWalksAndRuns, true));
+  ASSERT_EQ(rough.warnings.size(), 1u);
+  // The server's `walk-run` clips have bridges that blend smoothly.
+  const GraphCheck bridged = Check(Graph(testing::kWalkRunClips, true));
+  for (const GraphCheckRow& r : bridged.rows) EXPECT_TRUE(r.ok) << r.path;
+  EXPECT_TRUE(bridged.warnings.empty())
+      << absl::StrJoin(bridged.warnings, "\n");
 }
 
 // One straight walking take cannot turn at all: both circles fail and say so.

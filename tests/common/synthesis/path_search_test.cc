@@ -615,6 +615,10 @@ TEST(PathSearchLabelsTest, PathLabelsAreServedAndTheSearchStaysExact) {
     b.window_s = 0.3;
     b.accept = AcceptRule::kBestFraction;
     b.keep_fraction = 0.35;
+    // Without bridges, which a path-labelled search may use and a plain one
+    // not (so the recount below would not be the plain walk's): with them,
+    // BridgesKeepTheSearchExact.
+    b.bridges_per_kind_pair = 0;
     auto built = BuildMotionGraph(*db, {"a", "a", "b", "b"}, b);
     if (!built.ok()) continue;
     const EdgeTracks tracks = EdgeTracks::Build(built->graph);
@@ -687,6 +691,48 @@ TEST(PathSearchLabelsTest, PathLabelsAreServedAndTheSearchStaysExact) {
                 absl::StatusCode::kInvalidArgument, "label_mismatch_m2 -1");
 }
 
+// The same random graphs at a tighter threshold, with bridges between "a"
+// and "b": branch and bound over them still finds the exhaustive search's
+// walk for a path asking for "a" then "b".
+TEST(PathSearchLabelsTest, BridgesKeepTheSearchExact) {
+  int bridged = 0, crossed = 0;
+  for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+    auto db = testing::RandomDatabase(seed, 4, 40);
+    ASSERT_NE(db, nullptr);
+    GraphBuildOptions b;
+    b.window_s = 0.3;
+    b.accept = AcceptRule::kBestFraction;
+    b.keep_fraction = 0.2;
+    b.bridge_max_rms_m = 10;
+    auto built = BuildMotionGraph(*db, {"a", "a", "b", "b"}, b);
+    if (!built.ok() || built->report.bridges == 0) continue;
+    ++bridged;
+    const EdgeTracks tracks = EdgeTracks::Build(built->graph);
+    ASSERT_OK_AND_ASSIGN(Path path, Path::FromPolyline(LinePath(6.0), 0.01));
+    SearchOptions o;
+    o.horizon_s = 1.2;
+    o.max_motion_s = 8;
+    o.path_labels = {{0.0, 3.0, "a"}, {3.0, 6.0, "b"}};
+    o.label_mismatch_m2 = 1.0;
+    ASSERT_OK_AND_ASSIGN(SearchResult bnb,
+                         SearchPath(built->graph, tracks, path, o));
+    o.exhaustive = true;
+    ASSERT_OK_AND_ASSIGN(SearchResult ex,
+                         SearchPath(built->graph, tracks, path, o));
+    EXPECT_FALSE(ex.expansion_guard || ex.time_guard || bnb.expansion_guard ||
+                 bnb.time_guard)
+        << "seed " << seed;
+    EXPECT_TRUE(SameEdges(ex.walk, bnb.walk)) << "seed " << seed;
+    EXPECT_DOUBLE_EQ(ex.total_error_m2, bnb.total_error_m2);
+    for (const PlacedEdge& pe : bnb.walk.edges)
+      crossed += built->graph.IsBridge(built->graph.edges()[pe.edge]);
+  }
+  std::printf("[search] %d bridged graphs, %d bridges crossed\n", bridged,
+              crossed);
+  EXPECT_GE(bridged, 3);
+  EXPECT_GT(crossed, 0);
+}
+
 // A path asking to run is run on a graph whose walks and runs never blend
 // (walks and runs of subject 16, as in the server's `walk-run`): the walks'
 // core alone held every walk, and a newcomer's run stretches were walked with
@@ -701,6 +747,8 @@ TEST(PathSearchLabelsTest, ARunIsRunWhereTheWalksNeverBlendIntoRuns) {
     labels.push_back(c.name >= "16_35" ? "run" : "walk");
   GraphBuildOptions b;
   b.accept = AcceptRule::kAuto;
+  // No bridges between the kinds (the default adds some: below).
+  b.bridges_per_kind_pair = 0;
   ASSERT_OK_AND_ASSIGN(BuiltGraph built, BuildMotionGraph(*src.db, labels, b));
   const MotionGraph& g = built.graph;
   const EdgeTracks tracks = EdgeTracks::Build(g);
@@ -735,6 +783,68 @@ TEST(PathSearchLabelsTest, ARunIsRunWhereTheWalksNeverBlendIntoRuns) {
   ASSERT_OK_AND_ASSIGN(SearchResult served,
                        SearchPath(loose.graph, loose_tracks, path, o));
   EXPECT_LT(served.label_mismatch_frames, unserved.label_mismatch_frames / 4);
+}
+
+// The server's `walk-run` clips at the automatic threshold, where no
+// transition under it joins walks and runs: the default bridges (the closest
+// window pairs between kept walks and kept runs above it that blend without
+// turning a joint faster than the source) serve walk then run and run then
+// walk, and a path without labels walks exactly as on the graph without them.
+TEST(PathSearchLabelsTest, BridgesServeWalkThenRunAndChangeNothingElse) {
+  ASSERT_OK_AND_ASSIGN(GraphSources src,
+                       testing::Subject16(testing::kWalkRunClips, 30.0));
+  std::vector<std::string> labels;
+  for (const Clip& c : src.db->clips()) {
+    const bool run =
+        c.name >= "16_35" && c.name <= "16_56" && c.name != "16_47";
+    labels.push_back(run ? "run" : "walk");
+  }
+  GraphBuildOptions b;
+  b.accept = AcceptRule::kAuto;
+  b.bridges_per_kind_pair = 0;
+  ASSERT_OK_AND_ASSIGN(BuiltGraph apart, BuildMotionGraph(*src.db, labels, b));
+  b.bridges_per_kind_pair = GraphBuildOptions{}.bridges_per_kind_pair;
+  ASSERT_OK_AND_ASSIGN(BuiltGraph bridged,
+                       BuildMotionGraph(*src.db, labels, b));
+  EXPECT_GT(bridged.report.bridges, 0);
+  EXPECT_EQ(bridged.report.frames_kept_fraction,
+            apart.report.frames_kept_fraction);
+  for (const KindReach& k : KindConnections(apart.graph))
+    EXPECT_FALSE(k.reachable) << k.from << " to " << k.to;
+  for (const KindReach& k : KindConnections(bridged.graph))
+    EXPECT_TRUE(k.reachable) << k.from << " to " << k.to;
+  const EdgeTracks apart_tracks = EdgeTracks::Build(apart.graph);
+  const EdgeTracks bridged_tracks = EdgeTracks::Build(bridged.graph);
+  ASSERT_OK_AND_ASSIGN(Path path, Path::FromPolyline(LinePath(20.0), 0.01));
+  for (const auto& [first, then] :
+       {std::pair{"walk", "run"}, std::pair{"run", "walk"}}) {
+    SearchOptions o;
+    o.path_labels = {PathLabel{0.0, 8.0, first}, PathLabel{8.0, 20.0, then}};
+    ASSERT_OK_AND_ASSIGN(SearchResult unserved,
+                         SearchPath(apart.graph, apart_tracks, path, o));
+    ASSERT_OK_AND_ASSIGN(SearchResult served,
+                         SearchPath(bridged.graph, bridged_tracks, path, o));
+    EXPECT_TRUE(served.halted) << first;
+    EXPECT_LT(served.label_mismatch_frames, unserved.label_mismatch_frames / 4)
+        << first << " then " << then;
+    int crossed = 0;
+    for (const PlacedEdge& pe : served.walk.edges)
+      crossed += bridged.graph.IsBridge(bridged.graph.edges()[pe.edge]);
+    EXPECT_GT(crossed, 0) << first << " then " << then;
+  }
+  auto played = [](const MotionGraph& graph, const SearchResult& r) {
+    std::vector<int> frames;
+    for (const PlacedEdge& pe : r.walk.edges) {
+      for (int f = 0; f < pe.num_frames; ++f)
+        frames.push_back(graph.edges()[pe.edge].pool_begin + f);
+    }
+    return frames;
+  };
+  ASSERT_OK_AND_ASSIGN(SearchResult plain,
+                       SearchPath(apart.graph, apart_tracks, path, {}));
+  ASSERT_OK_AND_ASSIGN(SearchResult plain_bridged,
+                       SearchPath(bridged.graph, bridged_tracks, path, {}));
+  EXPECT_EQ(played(bridged.graph, plain_bridged), played(apart.graph, plain));
 }
 
 TEST(PathSearchLabelsTest, LabelsKeepTheWalkToThoseClips) {
