@@ -204,6 +204,8 @@ absl::StatusOr<MotionGraph> BuildOrLoadCached(const GraphLoadOptions& o,
   GraphBuildOptions build;
   if (!o.threshold.empty())
     MG_RETURN_IF_ERROR(ParseThreshold(o.threshold, build));
+  build.bridges_per_kind_pair = o.bridges_per_kind_pair;
+  build.bridge_max_rms_m = o.bridge_max_rms_m;
   build.threads = o.build_threads;
   build.stop = o.stop;
   const std::string info = DescribeBuild(sources, build) + src.info;

@@ -22,6 +22,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "common/graph/graph_build.h"
 #include "server/graph_registry.h"
 
 namespace motiongraph::server {
@@ -74,6 +75,10 @@ struct GraphLoadOptions {
   std::string threshold = "auto";
   double bvh_metres_per_unit = 0;
   double amc_frame_rate_hz = 120;
+  // Bridges between kinds (GraphBuildOptions::bridges_per_kind_pair,
+  // bridge_max_rms_m; the CLI's --bridges and --bridge-max-rms).
+  int bridges_per_kind_pair = GraphBuildOptions{}.bridges_per_kind_pair;
+  double bridge_max_rms_m = GraphBuildOptions{}.bridge_max_rms_m;
   // Leave out mocap files that cannot be read, each logged as a warning
   // (GraphSourceOptions::skip_unreadable), instead of failing the graph.
   bool skip_unreadable = false;

@@ -61,6 +61,14 @@ int main(int argc, char** argv) {
                  "Metres per BVH unit for --build graphs (0: guessed from "
                  "each figure's height)")
       ->capture_default_str();
+  app.add_option("--bridges", o.bridges_per_kind_pair,
+                 "Bridge transitions (each way) for --build graphs between two "
+                 "labels no transition under the threshold joins, used only "
+                 "by paths asking for one and then the other; 0 for none")
+      ->capture_default_str();
+  app.add_option("--bridge-max-rms", o.bridge_max_rms_m,
+                 "Largest RMS point distance of a bridge (m)")
+      ->capture_default_str();
   app.add_option("--amc-fps", o.amc_frame_rate_hz,
                  "Frame rate of AMC files for --build graphs, Hz (AMC stores "
                  "none)")
@@ -193,6 +201,13 @@ int main(int argc, char** argv) {
       }
       o.builds.push_back(*spec);
     }
+  }
+  if (!(o.bridges_per_kind_pair >= 0 && o.bridges_per_kind_pair <= 10000) ||
+      !(o.bridge_max_rms_m >= 0 && o.bridge_max_rms_m <= 10)) {
+    std::fprintf(stderr,
+                 "motiongraph-server: --bridges must be in [0, 10000] and "
+                 "--bridge-max-rms in [0, 10] m\n");
+    return 2;
   }
   if (!o.threshold.empty()) {
     motiongraph::GraphBuildOptions check;

@@ -260,6 +260,8 @@ absl::Status Server::Start(const Options& options) {
   load.threshold = options_.threshold;
   load.bvh_metres_per_unit = options_.bvh_metres_per_unit;
   load.amc_frame_rate_hz = options_.amc_frame_rate_hz;
+  load.bridges_per_kind_pair = options_.bridges_per_kind_pair;
+  load.bridge_max_rms_m = options_.bridge_max_rms_m;
   load.skip_unreadable = options_.skip_unreadable;
   load.mirror = options_.mirror;
   load.log = [](const std::string& line) { LogLine(line); };

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "common/graph/graph_build.h"
 #include "server/graph_loader.h"
 #include "server/graph_registry.h"
 #include "server/limits.h"
@@ -57,6 +58,9 @@ class Server {
     std::string threshold = "auto";
     double bvh_metres_per_unit = 0;
     double amc_frame_rate_hz = 120;
+    // GraphLoadOptions::bridges_per_kind_pair, bridge_max_rms_m.
+    int bridges_per_kind_pair = GraphBuildOptions{}.bridges_per_kind_pair;
+    double bridge_max_rms_m = GraphBuildOptions{}.bridge_max_rms_m;
     bool skip_unreadable = false;  // GraphLoadOptions::skip_unreadable
     bool mirror = true;            // GraphLoadOptions::mirror
     // Exit when any graph fails to load, instead of serving the others.

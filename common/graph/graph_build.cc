@@ -91,6 +91,16 @@ absl::StatusOr<int> CheckGraphBuildOptions(
       !(o.keep_fraction > 0 && o.keep_fraction <= 1)) {
     return absl::InvalidArgumentError("the keep fraction must be in (0, 1]");
   }
+  if (o.bridges_per_kind_pair < 0 || o.bridges_per_kind_pair > 10000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("bridges per pair of kinds ", o.bridges_per_kind_pair,
+                     " is not in [0, 10000] (--bridges)"));
+  }
+  if (!(o.bridge_max_rms_m >= 0 && o.bridge_max_rms_m <= 10)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("the bridges' largest RMS distance ", o.bridge_max_rms_m,
+                     " m is not in [0, 10] m (--bridge-max-rms)"));
+  }
   if (!o.joint_weights.empty() &&
       static_cast<int>(o.joint_weights.size()) != nj) {
     return absl::InvalidArgumentError(absl::StrCat(

@@ -94,7 +94,13 @@ class CliTest(unittest.TestCase):
                   os.path.join(WORK, "x.mgraph")], "--bvh-scale"),
                 (["build", "--data", os.path.join(DATA, "16"), "--clips",
                   "16_15", "--window", "0", "--out",
-                  os.path.join(WORK, "x.mgraph")], "window 0")]:
+                  os.path.join(WORK, "x.mgraph")], "window 0"),
+                (["build", "--data", os.path.join(DATA, "16"), "--clips",
+                  "16_15", "--bridges", "-1", "--out",
+                  os.path.join(WORK, "x.mgraph")], "--bridges"),
+                (["build", "--data", os.path.join(DATA, "16"), "--clips",
+                  "16_15", "--bridge-max-rms", "nan", "--out",
+                  os.path.join(WORK, "x.mgraph")], "--bridge-max-rms")]:
             r = run(*args)
             self.assertEqual(r.returncode, 2, (args, r.stderr))
             self.assertIn(says, r.stderr + r.stdout, args)
@@ -135,6 +141,8 @@ class CliTest(unittest.TestCase):
             g["frames_kept_fraction"],
             sum(c["kept_frames"] for c in g["clips"]) / g["database_frames"])
         self.assertLessEqual(g["transition_rms_m"]["max"], 0.08 + 1e-9)
+        # Walks only: no pair of kinds to bridge.
+        self.assertEqual(g["bridges"], 0)
         self.assertNotIn("", g["labels"])
         # Mocap and graphs together is ambiguous; a file that is no graph is
         # named in full.

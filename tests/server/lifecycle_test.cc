@@ -407,6 +407,12 @@ TEST_F(LifecycleTest, LoadFailuresAndBadFlagsExitNonZero) {
   EXPECT_THAT(bad_threshold.status().message(),
               ::testing::HasSubstr("--threshold 'rms': expected auto"));
 
+  auto bad_bridges = ServerProcess::Start({"--bridge-max-rms", "nan"});
+  ASSERT_FALSE(bad_bridges.ok());
+  EXPECT_THAT(bad_bridges.status().message(), ::testing::HasSubstr("code 2"));
+  EXPECT_THAT(bad_bridges.status().message(),
+              ::testing::HasSubstr("--bridge-max-rms in [0, 10] m"));
+
   auto no_stall = ServerProcess::Start({"--stream-stall-timeout-s", "0"});
   ASSERT_FALSE(no_stall.ok());
   EXPECT_THAT(no_stall.status().message(), ::testing::HasSubstr("code 2"));

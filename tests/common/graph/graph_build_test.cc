@@ -3,6 +3,7 @@
 #include "common/graph/graph_build.h"
 
 #include <atomic>
+#include <limits>
 #include <map>
 
 #include "common/graph/graph_file.h"
@@ -196,6 +197,14 @@ TEST_F(GraphBuildTest, BadOptions) {
   o.joint_weights = {1, 2};
   EXPECT_STATUS(BuildMotionGraph(*sources_->db, {}, o),
                 absl::StatusCode::kInvalidArgument, "joint weights");
+  o = {};
+  o.bridges_per_kind_pair = -1;
+  EXPECT_STATUS(BuildMotionGraph(*sources_->db, {}, o),
+                absl::StatusCode::kInvalidArgument, "--bridges");
+  o = {};
+  o.bridge_max_rms_m = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_STATUS(BuildMotionGraph(*sources_->db, {}, o),
+                absl::StatusCode::kInvalidArgument, "--bridge-max-rms");
 }
 
 TEST(GraphBuildLabelsTest, PerLabelPruningKeepsEveryKindWithoutDeadEnds) {
