@@ -88,7 +88,8 @@ absl::Status LoadPath(AppState& state, const std::string& file) {
 }
 
 absl::Status SavePath(AppState& state, const std::string& file) {
-  const absl::Status status = state.path.editor.Save(file);
+  const absl::Status status =
+      state.path.editor.Save(file, state.synthesis.motion_kind);
   if (!status.ok()) {
     PostNotice(state, NoticeLevel::kError,
                absl::StrCat("Cannot save path: ", status.message()));

@@ -307,7 +307,20 @@ absl::Status Generate(AppState& state, NetworkPort& net) {
   search->set_halt_radius_m(s.halt_radius_m);
   search->set_halt_min_fraction(s.halt_min_fraction);
   search->set_cost_to_go_s(s.cost_to_go_s);
-  if (!s.motion_kind.empty()) search->add_labels(s.motion_kind);
+  // The path's kinds, the Motion choice where a segment asks for none: one
+  // kind throughout keeps the walk to its clips (as the Motion choice always
+  // did); several are asked for where they are drawn (path_labels, one per
+  // segment).
+  const std::vector<std::string> kinds =
+      state.path.editor.ResolvedKinds(s.motion_kind);
+  const bool one_kind =
+      std::all_of(kinds.begin(), kinds.end(),
+                  [&](const std::string& k) { return k == kinds.front(); });
+  if (!kinds.empty() && one_kind) {
+    search->add_labels(kinds.front());
+  } else {
+    for (const std::string& k : kinds) request.add_path_labels(k);
+  }
   request.set_cleanup(s.cleanup);
   request.set_transition_blend(s.inertialized
                                    ? v1::TRANSITION_BLEND_INERTIALIZED

@@ -74,6 +74,10 @@ struct AppState {
     float preset_size_m[kNumPathPresets] =
         {};            // Per preset; 0 = DefaultPresetSize().
     std::string file;  // Last loaded or saved path file.
+    // The motion kind strokes drawn from now on ask for (a graph label, e.g.
+    // "run": Shift+drag appends one, so a path can walk here and run there);
+    // "" leaves their segments to Synthesis::motion_kind.
+    std::string stroke_kind;
   } path;
 
   struct Synthesis {

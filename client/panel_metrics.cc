@@ -158,6 +158,14 @@ void ServerMetrics(const v1::StreamSummary& summary, bool random_walk) {
       "How far the drawn path gets from the walk when both are traced in "
       "order: a corner cut, a loop, a spike or a retraced stretch not walked. "
       "Beyond the follow tolerance the walk did not follow");
+  if (m.label_mismatch_frames() > 0) {
+    Row("Other kind",
+        absl::StrFormat("%d of %d frames", m.label_mismatch_frames(),
+                        summary.frames()),
+        "Frames that played another kind of motion than the path asks for "
+        "there: a few are a switch between kinds, many mean the graph has no "
+        "way from one kind to the next");
+  }
   std::string outcome = OutcomeText(summary);
   if (!random_walk && summary.outcome() != v1::OUTCOME_REACHED_END &&
       summary.outcome() != v1::OUTCOME_UNSPECIFIED) {

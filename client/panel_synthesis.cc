@@ -1,7 +1,10 @@
 // The path and synthesis sections of the sidebar.
 #include <cmath>
+#include <glm/geometric.hpp>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "absl/strings/str_format.h"
 #include "client/app_controller.h"
@@ -54,6 +57,68 @@ void StreamStatusLine(const AppState& state) {
   ImGui::PushTextWrapPos(0.0f);
   StreamStatusText(state);
   ImGui::PopTextWrapPos();
+}
+
+// The selected graph's summary, or null before the list arrives.
+const v1::GraphSummary* SelectedGraph(const AppState& state) {
+  const std::string graph = EffectiveGraph(state);
+  for (const auto& g : state.connection.graphs) {
+    if (g.name() == graph) return &g;
+  }
+  return nullptr;
+}
+
+// "Strokes as": the kind new strokes ask for, among the graph's labels, and
+// what the path asks for where when it asks for more than one.
+void DrawStrokeKind(AppState& state) {
+  AppState::PathPanel& p = state.path;
+  const v1::GraphSummary* summary = SelectedGraph(state);
+  if (summary == nullptr || summary->labels().empty()) return;
+  bool known = p.stroke_kind.empty();
+  for (const std::string& l : summary->labels()) known |= l == p.stroke_kind;
+  if (!known) p.stroke_kind.clear();
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.4f);
+  if (ImGui::BeginCombo("Strokes as", p.stroke_kind.empty()
+                                          ? "(Motion)"
+                                          : p.stroke_kind.c_str())) {
+    if (ImGui::Selectable("(Motion)", p.stroke_kind.empty()))
+      p.stroke_kind.clear();
+    for (const std::string& l : summary->labels()) {
+      if (l.empty()) continue;
+      if (ImGui::Selectable(l.c_str(), l == p.stroke_kind)) p.stroke_kind = l;
+    }
+    ImGui::EndCombo();
+  }
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!p.editor.IsValid());
+  if (ImGui::SmallButton("All")) p.editor.SetAllKinds(p.stroke_kind);
+  ImGui::EndDisabled();
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("Make the whole path ask for this kind (Undo undoes it)");
+  HelpMarker(
+      "The kind of motion the strokes you draw next ask for. Draw one part, "
+      "pick another kind, then Shift+drag to extend the path: it walks here "
+      "and runs there (the path is coloured by kind). \"(Motion)\" leaves "
+      "the strokes to the Motion setting below; All gives the whole path "
+      "this kind.");
+  // Metres asked of each kind, in path order, when there are several.
+  const std::vector<std::string> kinds =
+      p.editor.ResolvedKinds(state.synthesis.motion_kind);
+  const auto& points = p.editor.points();
+  std::vector<std::pair<std::string, double>> parts;
+  for (std::size_t i = 0; i < kinds.size(); ++i) {
+    const double m = glm::distance(points[i], points[i + 1]);
+    if (parts.empty() || parts.back().first != kinds[i])
+      parts.emplace_back(kinds[i], 0.0);
+    parts.back().second += m;
+  }
+  if (parts.size() > 1) {
+    std::string text;
+    for (const auto& [kind, metres] : parts)
+      absl::StrAppendFormat(&text, "%s%s %.1f m", text.empty() ? "" : ", ",
+                            kind, metres);
+    ImGui::TextWrapped("Asks for: %s", text.c_str());
+  }
 }
 
 }  // namespace
@@ -114,6 +179,7 @@ void DrawPathPanel(AppState& state) {
   }
   ImGui::SameLine();
   ActionButton(state, "Apply", kPresetActions[static_cast<int>(p.preset)]);
+  DrawStrokeKind(state);
 }
 
 void DrawSynthesisPanel(AppState& state) {
@@ -129,10 +195,7 @@ void DrawSynthesisPanel(AppState& state) {
   }
   // Motion kinds: the selected graph's labels (a graph without them has none
   // to choose; a kind the graph lacks falls back to any).
-  const v1::GraphSummary* summary = nullptr;
-  for (const auto& g : graphs) {
-    if (g.name() == graph) summary = &g;
-  }
+  const v1::GraphSummary* summary = SelectedGraph(state);
   bool has_kind = false;
   if (summary != nullptr) {
     for (const std::string& l : summary->labels())
@@ -151,7 +214,9 @@ void DrawSynthesisPanel(AppState& state) {
     ImGui::EndCombo();
   }
   HelpMarker(
-      "Keep the walk to clips of one kind (the graph's labels), or use any.");
+      "Keep the walk to clips of one kind (the graph's labels), or use any. "
+      "Parts of the path drawn with \"Strokes as\" a kind ask for that kind "
+      "instead.");
   namespace sp = search_parameters;
   // The sliders leave room for the longest label and its help marker, which
   // the default item width clipped at the panel's edge.

@@ -81,12 +81,36 @@ bool PathEditor::IsValid() const {
   return false;
 }
 
-void PathEditor::BeginStroke(glm::dvec2 start, bool append) {
+std::vector<std::string> PathEditor::Resolve(std::vector<std::string> kinds,
+                                             const std::string& fallback) {
+  if (!fallback.empty()) {
+    for (std::string& k : kinds) {
+      if (k.empty()) k = fallback;
+    }
+  }
+  const auto first =
+      std::find_if(kinds.begin(), kinds.end(),
+                   [](const std::string& k) { return !k.empty(); });
+  if (first == kinds.end()) return {};
+  std::string previous = *first;
+  for (std::string& k : kinds) {
+    if (k.empty())
+      k = previous;
+    else
+      previous = k;
+  }
+  return kinds;
+}
+
+void PathEditor::BeginStroke(glm::dvec2 start, bool append, std::string kind) {
   stroking_ = true;
+  stroke_kind_ = std::move(kind);
   if (append && !points_.empty()) {
     preview_ = points_;
+    preview_kinds_ = kinds_;
   } else {
     preview_ = {start};
+    preview_kinds_.clear();
   }
   drawer_.Begin(preview_.back());
   // When appending, the click itself pulls the path towards the cursor.
@@ -98,6 +122,7 @@ int PathEditor::StrokeTo(glm::dvec2 cursor) {
   const int added = drawer_.AddCursor(cursor);
   const auto& drawn = drawer_.points();
   preview_.insert(preview_.end(), drawn.end() - added, drawn.end());
+  preview_kinds_.insert(preview_kinds_.end(), added, stroke_kind_);
   return added;
 }
 
@@ -105,39 +130,55 @@ bool PathEditor::EndStroke() {
   if (!stroking_) return false;
   stroking_ = false;
   std::vector<glm::dvec2> result = std::move(preview_);
+  std::vector<std::string> kinds = std::move(preview_kinds_);
   preview_.clear();
+  preview_kinds_.clear();
   drawer_.Clear();
-  if (result.size() < 2 || result == points_) return false;
-  PushUndo();
-  points_ = std::move(result);
+  if (result.size() < 2 || (result == points_ && kinds == kinds_)) return false;
+  Commit(std::move(result), std::move(kinds));
   return true;
 }
 
 void PathEditor::CancelStroke() {
   stroking_ = false;
   preview_.clear();
+  preview_kinds_.clear();
   drawer_.Clear();
 }
 
-void PathEditor::SetPoints(std::vector<glm::dvec2> points) {
-  CancelStroke();
-  if (points == points_) return;
+void PathEditor::Commit(std::vector<glm::dvec2> points,
+                        std::vector<std::string> kinds) {
+  kinds.resize(points.size() > 1 ? points.size() - 1 : 0);
+  if (points == points_ && kinds == kinds_) return;
   PushUndo();
   points_ = std::move(points);
+  kinds_ = std::move(kinds);
+}
+
+void PathEditor::SetPoints(std::vector<glm::dvec2> points,
+                           const std::string& kind) {
+  CancelStroke();
+  std::vector<std::string> kinds(points.size() > 1 ? points.size() - 1 : 0,
+                                 kind);
+  Commit(std::move(points), std::move(kinds));
+}
+
+void PathEditor::SetAllKinds(const std::string& kind) {
+  CancelStroke();
+  Commit(points_, std::vector<std::string>(kinds_.size(), kind));
 }
 
 void PathEditor::Clear() {
   CancelStroke();
   if (points_.empty()) return;
-  PushUndo();
-  points_.clear();
+  Commit({}, {});
 }
 
 bool PathEditor::Undo() {
   CancelStroke();
   if (undo_.empty()) return false;
-  redo_.push_back(std::move(points_));
-  points_ = std::move(undo_.back());
+  redo_.push_back(Take());
+  Restore(std::move(undo_.back()));
   undo_.pop_back();
   return true;
 }
@@ -145,31 +186,39 @@ bool PathEditor::Undo() {
 bool PathEditor::Redo() {
   CancelStroke();
   if (redo_.empty()) return false;
-  undo_.push_back(std::move(points_));
-  points_ = std::move(redo_.back());
+  undo_.push_back(Take());
+  Restore(std::move(redo_.back()));
   redo_.pop_back();
   return true;
 }
 
 void PathEditor::PushUndo() {
-  undo_.push_back(points_);
+  undo_.push_back(Snapshot{points_, kinds_});
   while (undo_.size() > static_cast<std::size_t>(kMaxUndo)) undo_.pop_front();
   redo_.clear();
 }
 
-absl::Status PathEditor::Load(const std::string& file) {
+absl::Status PathEditor::Load(const std::string& file,
+                              const std::string& kind) {
   MG_ASSIGN_OR_RETURN(PathFile loaded, ReadPathFile(file));
-  SetPoints(std::move(loaded.points));
+  CancelStroke();
+  if (loaded.labels.empty()) {
+    SetPoints(std::move(loaded.points), kind);
+  } else {
+    Commit(std::move(loaded.points), std::move(loaded.labels));
+  }
   return absl::OkStatus();
 }
 
-absl::Status PathEditor::Save(const std::string& file) const {
+absl::Status PathEditor::Save(const std::string& file,
+                              const std::string& fallback) const {
   if (!IsValid()) {
     return absl::FailedPreconditionError(
         "the path needs at least two distinct points before it can be saved");
   }
   PathFile out;
   out.points = points_;
+  out.labels = ResolvedKinds(fallback);
   return WritePathFile(file, out);
 }
 

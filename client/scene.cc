@@ -131,17 +131,35 @@ SceneFrame BuildSceneFrame(const AppState& state) {
       (2.0f * camera.distance * std::tan(0.5f * camera.fov_y));
   const float path_width = std::max(0.04f, 5.0f / std::max(px_per_m, 1e-3f));
 
-  // The path: what is drawn or being drawn.
+  // The path: what is drawn or being drawn, each stretch in the colour of the
+  // motion kind it asks for when it asks for several.
   std::vector<glm::vec2> path;
   for (const glm::dvec2& p : state.path.editor.display_points())
     path.emplace_back(p);
   if (state.view.show_path && !path.empty()) {
-    AppendRibbon(path, kPathHeight, path_width, kPathColor, frame.ribbons);
+    const std::vector<std::string> kinds = PathEditor::Resolve(
+        state.path.editor.display_kinds(), state.synthesis.motion_kind);
+    std::vector<std::string> seen;
+    glm::vec4 end_color = kPathColor;
+    std::size_t begin = 0;
+    for (std::size_t i = 1; i <= kinds.size(); ++i) {
+      if (i < kinds.size() && kinds[i] == kinds[begin]) continue;
+      auto it = std::find(seen.begin(), seen.end(), kinds[begin]);
+      if (it == seen.end()) it = seen.insert(seen.end(), kinds[begin]);
+      const glm::vec4 color =
+          kPathKindColors[(it - seen.begin()) % kPathKindColors.size()];
+      AppendRibbon(std::span(path).subspan(begin, i - begin + 1), kPathHeight,
+                   path_width, color, frame.ribbons);
+      end_color = color;
+      begin = i;
+    }
+    if (kinds.empty())
+      AppendRibbon(path, kPathHeight, path_width, kPathColor, frame.ribbons);
     AppendDisc(path.front(), kPathHeight, 0.0f, 1.1f * path_width,
                glm::vec4(0.10f, 0.70f, 0.35f, 1.0f), frame.ribbons);
     if (path.size() > 1) {
       AppendDisc(path.back(), kPathHeight, 0.9f * path_width, 1.6f * path_width,
-                 kPathColor, frame.ribbons);
+                 end_color, frame.ribbons);
     }
     Sample(path, kPathHeight, frame.path_samples);
   }

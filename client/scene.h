@@ -6,6 +6,7 @@
 #ifndef MOTIONGRAPH_CLIENT_SCENE_H_
 #define MOTIONGRAPH_CLIENT_SCENE_H_
 
+#include <array>
 #include <cstdint>
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
@@ -23,6 +24,11 @@ namespace motiongraph::client {
 // Colours of the seed's figures: the drawn path blue, the character's root
 // trail red.
 inline constexpr glm::vec4 kPathColor{0.13f, 0.38f, 0.98f, 1.0f};
+// A path asking for several motion kinds: the first kind it asks for in
+// kPathColor, the next in orange, then purple and teal.
+inline constexpr std::array<glm::vec4, 4> kPathKindColors{
+    kPathColor, glm::vec4{0.98f, 0.55f, 0.13f, 1.0f},
+    glm::vec4{0.62f, 0.30f, 0.90f, 1.0f}, glm::vec4{0.10f, 0.70f, 0.70f, 1.0f}};
 inline constexpr glm::vec4 kTrailColor{0.92f, 0.11f, 0.09f, 1.0f};
 // Heights of the floor decals (metres), so they layer without fighting the
 // floor's depth.

@@ -14,8 +14,9 @@ void StartGesture(AppState& state, ViewInputState& input,
     const auto floor =
         FloorUnderCursor(state.view.camera, viewport, mouse.position);
     if (!floor) return;
-    // Shift+drag continues the current path from its end.
-    state.path.editor.BeginStroke(*floor, mouse.shift);
+    // Shift+drag continues the current path from its end; the stroke asks
+    // for the kind chosen under "Strokes as" ("" leaves it to Motion).
+    state.path.editor.BeginStroke(*floor, mouse.shift, state.path.stroke_kind);
     state.view.drawing = true;
     input = {ViewGesture::kDraw, kLeft};
   } else if (mouse.pressed[kLeft] && mouse.alt) {

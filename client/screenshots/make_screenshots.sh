@@ -37,6 +37,9 @@ shot contacts --server "$address" --path "$here/s_curve.json" --frames 430 --wai
 # The parameter and metrics panels after a figure-eight.
 shot panels --server "$address" --preset figure-eight --frames 600 --wait-summary \
   --follow --camera-distance 14 --camera-pitch 0.7 --camera-yaw 0.9
+# Walk here, run there: a path file whose segments ask for walk and then run, coloured by kind.
+shot kinds --server "$address" --path "$here/walk_run.json" --frames 580 --wait-summary \
+  --hide-metrics --camera-distance 20 --camera-pitch 0.95 --camera-yaw 3.3
 # Drive mode: W, then A (left), then Shift+A (run left), the arrow and the trail on the floor;
 # captured at 7.33 s of motion or just after (--frames counts a drive's frames in motion time).
 shot drive --server "$address" --drive "w:3,a:3,shift+a:3" --frames 440 --camera-distance 16 \

@@ -384,6 +384,32 @@ TEST_F(AppControllerTest, MotionKindGoesIntoTheSearchLabels) {
   EXPECT_EQ(net_.last_synthesize.search().labels(0), "walk");
 }
 
+// A path drawn as walk and then run asks for each where it was drawn
+// (path_labels, one per segment), not for one kind throughout; a segment
+// drawn with Motion's choice takes that choice.
+TEST_F(AppControllerTest, APathOfSeveralKindsSendsPathLabels) {
+  ConnectOk();
+  PathEditor& editor = state_.path.editor;
+  editor.SetPoints({{0, 0}, {0, 5}, {0, 10}, {0, 15}}, "walk");
+  editor.BeginStroke({0, 20}, /*append=*/true, "run");
+  editor.StrokeTo({0, 20});
+  ASSERT_TRUE(editor.EndStroke());
+  ASSERT_OK(Generate(state_, net_));
+  const v1::SynthesizeRequest& r = net_.last_synthesize;
+  EXPECT_EQ(r.search().labels_size(), 0);
+  ASSERT_EQ(r.path_labels_size(), r.path_size() - 1);
+  EXPECT_EQ(r.path_labels(0), "walk");
+  EXPECT_EQ(r.path_labels(2), "walk");
+  EXPECT_EQ(r.path_labels(r.path_labels_size() - 1), "run");
+  // One kind throughout keeps the walk to it, as the Motion choice does.
+  editor.SetAllKinds("");
+  state_.synthesis.motion_kind = "run";
+  ASSERT_OK(Generate(state_, net_));
+  EXPECT_EQ(net_.last_synthesize.path_labels_size(), 0);
+  ASSERT_EQ(net_.last_synthesize.search().labels_size(), 1);
+  EXPECT_EQ(net_.last_synthesize.search().labels(0), "run");
+}
+
 TEST_F(AppControllerTest, SpeedKeysKeepTheDirectionAndLeaveZero) {
   PlaybackClock& clock = state_.playback.clock;
   clock.SetSpeed(-1.0);

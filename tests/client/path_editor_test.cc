@@ -159,6 +159,66 @@ TEST(PathEditorTest, SaveAndLoadRoundTrip) {
   }
 }
 
+// Walk here, run there: a stroke asks for the kind it was drawn with, an
+// appended stroke keeps the path's kinds before it, undo restores both, and
+// segments asking for none take the fallback or their neighbours' kind.
+TEST(PathEditorTest, StrokesAskForTheirKindsAndUndoKeepsThem) {
+  PathEditor editor(0.1);
+  editor.BeginStroke({0.0, 0.0}, /*append=*/false, "walk");
+  editor.StrokeTo({0.0, 1.0});
+  ASSERT_TRUE(editor.EndStroke());
+  const std::size_t walked = editor.kinds().size();
+  ASSERT_EQ(walked + 1, editor.points().size());
+  for (const std::string& k : editor.kinds()) EXPECT_EQ(k, "walk");
+  editor.BeginStroke({0.0, 2.0}, /*append=*/true, "run");
+  EXPECT_EQ(editor.display_kinds().size() + 1, editor.display_points().size());
+  editor.StrokeTo({0.0, 2.0});
+  ASSERT_TRUE(editor.EndStroke());
+  ASSERT_EQ(editor.kinds().size() + 1, editor.points().size());
+  ASSERT_GT(editor.kinds().size(), walked);
+  for (std::size_t i = 0; i < editor.kinds().size(); ++i)
+    EXPECT_EQ(editor.kinds()[i], i < walked ? "walk" : "run") << i;
+  EXPECT_EQ(editor.ResolvedKinds("idle"), editor.kinds()) << "all asked";
+  ASSERT_TRUE(editor.Undo());
+  EXPECT_EQ(editor.kinds().size(), walked);
+  ASSERT_TRUE(editor.Redo());
+  EXPECT_EQ(editor.kinds().back(), "run");
+  // Relabelling is an edit too.
+  editor.SetAllKinds("");
+  EXPECT_TRUE(editor.ResolvedKinds().empty());
+  EXPECT_EQ(editor.ResolvedKinds("walk").back(), "walk");
+  ASSERT_TRUE(editor.Undo());
+  EXPECT_EQ(editor.kinds().back(), "run");
+  // A preset asks for what it is given; a new stroke replaces the kinds.
+  editor.SetPoints({{0, 0}, {1, 0}, {2, 0}});
+  EXPECT_EQ(editor.kinds(), (std::vector<std::string>{"", ""}));
+  EXPECT_EQ(PathEditor::Resolve({"", "walk", "", "run", ""}, ""),
+            (std::vector<std::string>{"walk", "walk", "walk", "run", "run"}));
+  EXPECT_EQ(PathEditor::Resolve({"", "run"}, "walk"),
+            (std::vector<std::string>{"walk", "run"}));
+}
+
+// A path file's per-segment labels are loaded (they were dropped, so a path
+// asking to walk then run was walked all the way) and saved again.
+TEST(PathEditorTest, PathFileLabelsAreKeptThroughLoadAndSave) {
+  const std::string dir = ::motiongraph::testing::MakeTempDir("path_labels");
+  ASSERT_OK(WriteFileAtomically(
+      dir + "/wr.json",
+      R"({"points": [[0, 0], [0, 10], [0, 30]], "labels": ["walk", "run"]})"));
+  PathEditor editor;
+  ASSERT_OK(editor.Load(dir + "/wr.json", "idle"));
+  EXPECT_EQ(editor.kinds(), (std::vector<std::string>{"walk", "run"}));
+  ASSERT_OK(editor.Save(dir + "/again.json"));
+  PathEditor again;
+  ASSERT_OK(again.Load(dir + "/again.json"));
+  EXPECT_EQ(again.kinds(), editor.kinds());
+  // A file without labels asks for the kind it is loaded with.
+  ASSERT_OK(WriteFileAtomically(dir + "/plain.json",
+                                R"({"points": [[0, 0], [0, 10], [0, 30]]})"));
+  ASSERT_OK(again.Load(dir + "/plain.json", "run"));
+  EXPECT_EQ(again.kinds(), (std::vector<std::string>{"run", "run"}));
+}
+
 TEST(PathEditorTest, LoadErrorsLeaveThePathAlone) {
   const std::string dir =
       ::motiongraph::testing::MakeTempDir("path_editor_bad");
