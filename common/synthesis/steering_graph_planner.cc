@@ -29,8 +29,10 @@ constexpr double kProgressShare = 0.7;
 constexpr double kMinPathM = 0.05;
 
 // Edges a walk wanting the label set `in` may take: inside the largest
-// strongly connected part of that set's edges (both clips labelled), or
-// anything at all from nodes outside it, so a walk elsewhere can get there.
+// strongly connected part of that set's edges (both clips labelled, bridges
+// between kinds left out as in every search without path labels: with them,
+// walk-speed changes on walk-run slowed, 90% p50 0.47 -> 0.77 s), or anything
+// at all from nodes outside it, so a walk elsewhere can get there.
 std::vector<std::uint8_t> LabelMask(const MotionGraph& g,
                                     const std::vector<std::uint8_t>& in) {
   const auto edges = g.edges();
@@ -39,7 +41,7 @@ std::vector<std::uint8_t> LabelMask(const MotionGraph& g,
   std::vector<int> ids;
   for (std::size_t e = 0; e < edges.size(); ++e) {
     const GraphEdge& edge = edges[e];
-    bool ok = clip_ok(edge.clip);
+    bool ok = clip_ok(edge.clip) && !g.IsBridge(edge);
     if (edge.kind == EdgeKind::kTransition) {
       ok = ok && clip_ok(g.nodes()[edge.from].clip);
     }
