@@ -257,6 +257,25 @@ std::string EffectiveGraph(const AppState& state) {
   return graphs.empty() ? "" : graphs.front().name();
 }
 
+std::vector<std::string> PathKinds(const AppState& state,
+                                   std::vector<std::string>* dropped) {
+  std::vector<std::string> kinds = state.path.editor.kinds();
+  const std::string graph = EffectiveGraph(state);
+  for (const auto& g : state.connection.graphs) {
+    if (g.name() != graph) continue;
+    for (std::string& k : kinds) {
+      if (k.empty() || std::find(g.labels().begin(), g.labels().end(), k) !=
+                           g.labels().end())
+        continue;
+      if (dropped != nullptr &&
+          std::find(dropped->begin(), dropped->end(), k) == dropped->end())
+        dropped->push_back(k);
+      k.clear();
+    }
+  }
+  return PathEditor::Resolve(std::move(kinds), state.synthesis.motion_kind);
+}
+
 std::string MissingGraph(const AppState& state) {
   const std::string& wanted = state.synthesis.graph;
   if (wanted.empty() || state.connection.graphs.empty()) return "";
@@ -311,8 +330,14 @@ absl::Status Generate(AppState& state, NetworkPort& net) {
   // kind throughout keeps the walk to its clips (as the Motion choice always
   // did); several are asked for where they are drawn (path_labels, one per
   // segment).
-  const std::vector<std::string> kinds =
-      state.path.editor.ResolvedKinds(s.motion_kind);
+  std::vector<std::string> dropped;
+  const std::vector<std::string> kinds = PathKinds(state, &dropped);
+  if (!dropped.empty()) {
+    PostNotice(state, NoticeLevel::kWarning,
+               absl::StrCat("Graph '", EffectiveGraph(state), "' has no ",
+                            absl::StrJoin(dropped, ", "),
+                            ": those parts of the path ask for no kind"));
+  }
   const bool one_kind =
       std::all_of(kinds.begin(), kinds.end(),
                   [&](const std::string& k) { return k == kinds.front(); });

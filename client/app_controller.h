@@ -65,6 +65,12 @@ std::string EffectiveGraph(const AppState& state);
 std::string MissingGraph(const AppState& state);
 // "it serves walk-run, b16": the connected server's graphs, for messages.
 std::string ListedGraphs(const AppState& state);
+// The motion kinds a request asks for along the path (PathEditor::
+// ResolvedKinds with the Motion choice): a kind the selected graph does not
+// have asks for none (it would be refused; e.g. a path file's labels on an
+// unlabelled graph), and is added to *dropped (if given, once each).
+std::vector<std::string> PathKinds(const AppState& state,
+                                   std::vector<std::string>* dropped = nullptr);
 
 }  // namespace motiongraph::client
 

@@ -102,8 +102,7 @@ void DrawStrokeKind(AppState& state) {
       "the strokes to the Motion setting below; All gives the whole path "
       "this kind.");
   // Metres asked of each kind, in path order, when there are several.
-  const std::vector<std::string> kinds =
-      p.editor.ResolvedKinds(state.synthesis.motion_kind);
+  const std::vector<std::string> kinds = PathKinds(state);
   const auto& points = p.editor.points();
   std::vector<std::pair<std::string, double>> parts;
   for (std::size_t i = 0; i < kinds.size(); ++i) {
@@ -118,6 +117,20 @@ void DrawStrokeKind(AppState& state) {
       absl::StrAppendFormat(&text, "%s%s %.1f m", text.empty() ? "" : ", ",
                             kind, metres);
     ImGui::TextWrapped("Asks for: %s", text.c_str());
+    // A change of kind the graph has no way to make is played as the first
+    // kind on: say so before Generate.
+    for (std::size_t i = 1; i < parts.size(); ++i) {
+      for (const auto& k : summary->kind_reach()) {
+        if (k.from() == parts[i - 1].first && k.to() == parts[i].first &&
+            !k.reachable()) {
+          ImGui::TextColored(kColorWarn,
+                             "%s has no way from %s to %s: that part will "
+                             "play %s",
+                             summary->name().c_str(), k.from().c_str(),
+                             k.to().c_str(), k.from().c_str());
+        }
+      }
+    }
   }
 }
 

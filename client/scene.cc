@@ -6,6 +6,7 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 
+#include "client/app_controller.h"
 #include "client/drive_ui.h"
 
 namespace motiongraph::client {
@@ -137,8 +138,12 @@ SceneFrame BuildSceneFrame(const AppState& state) {
   for (const glm::dvec2& p : state.path.editor.display_points())
     path.emplace_back(p);
   if (state.view.show_path && !path.empty()) {
-    const std::vector<std::string> kinds = PathEditor::Resolve(
-        state.path.editor.display_kinds(), state.synthesis.motion_kind);
+    // (While a stroke is drawn its kinds are shown as they are.)
+    const std::vector<std::string> kinds =
+        state.path.editor.stroking()
+            ? PathEditor::Resolve(state.path.editor.display_kinds(),
+                                  state.synthesis.motion_kind)
+            : PathKinds(state);
     std::vector<std::string> seen;
     glm::vec4 end_color = kPathColor;
     std::size_t begin = 0;

@@ -15,6 +15,7 @@ std::shared_ptr<const LoadedGraph> MakeLoadedGraph(std::string name,
   static_cast<PreparedGraph&>(*g) = PrepareGraph(std::move(graph));
   g->name = std::move(name);
   g->origin = std::move(origin);
+  g->kind_reach = KindConnections(g->graph);
   return g;
 }
 

@@ -22,6 +22,7 @@
 #include "common/graph/graph_file.h"
 #include "common/graph/motion_graph.h"
 #include "common/synthesis/synthesis.h"
+#include "common/synthesis/usable_edges.h"
 
 namespace motiongraph::server {
 
@@ -31,6 +32,8 @@ struct LoadedGraph : PreparedGraph {
   std::string name;
   // Where it came from (file path), for logs.
   std::string origin;
+  // Which kinds a walk can lead from one to another (KindConnections), once.
+  std::vector<KindReach> kind_reach;
 };
 
 // A graph that was asked for (a --graphs file, a --build spec) and could not

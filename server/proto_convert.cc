@@ -50,6 +50,15 @@ void GraphSummaryToProto(const LoadedGraph& lg,
   out->set_build_info(g.build_info());
   out->set_joints(g.num_joints());
   out->set_clips(static_cast<int>(g.clips().size()));
+  for (const KindReach& k : lg.kind_reach) {
+    motiongraph::v1::GraphSummary::KindReach* r = out->add_kind_reach();
+    r->set_from(k.from);
+    r->set_to(k.to);
+    r->set_reachable(k.reachable);
+  }
+  int bridges = 0;
+  for (const GraphTransition& t : g.transitions()) bridges += t.bridge;
+  out->set_bridges(bridges);
 }
 
 void MetricsToProto(const SynthesisMetrics& m, motiongraph::v1::Metrics* out) {

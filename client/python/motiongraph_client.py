@@ -383,6 +383,13 @@ def cmd_list(args, stub):
               % (g.name, g.skeleton_name, g.frame_rate_hz, g.clips, g.database_frames,
                  g.nodes, g.edges, g.transitions, 100 * g.frames_kept_fraction, g.window_s,
                  ", ".join(labels) if labels else "none (unlabelled)"))
+        if g.kind_reach:
+            # What a path may ask for in turn (path labels "walk" then "run").
+            print("  a walk leads from: %s%s"
+                  % (", ".join("%s to %s %s" % (k.__getattribute__("from"), k.to,
+                                                 "yes" if k.reachable else "NO")
+                               for k in g.kind_reach),
+                     "; %d bridges between kinds" % g.bridges if g.bridges else ""))
     for f in response.failed_graphs:
         print("%s: FAILED to load (%s): %s" % (f.name, f.origin, f.error))
 

@@ -5,15 +5,17 @@
 // closest pairs of windows between kept walks and kept runs lie a little
 // above the threshold. This stage adds the best few of them as transitions
 // flagged `bridge`, after a first pruning has said which stretches are kept,
-// and then places nodes, connects edges and prunes again. RMS distance alone
-// does not say a blend is smooth: a pair close on average can hold one limb
-// far apart (bridges of 0.18-0.20 m between fewer clips turned a joint 1.5x
-// faster than it ever turns in the source), so a bridge whose blend turns any
-// joint faster than that joint's fastest frame-to-frame turn in the database
-// is not taken. Pruning ignores
-// bridges, so the kept motion and every locomotion core stay as they were;
-// only a search whose path asks for one kind and then the other uses them
+// and then places nodes, connects edges and prunes again. Pruning ignores
+// bridges, so the kept motion and every locomotion core stay as they were
+// (checked: a bridge that would change the kept frames is not kept); only a
+// search whose path asks for one kind and then the other uses them
 // (common/synthesis/usable_edges.cc).
+//
+// RMS distance alone does not say a blend is smooth: a pair close on average
+// can hold one limb far apart (bridges of 0.18-0.20 m between fewer clips
+// turned a joint 1.5x faster than it ever turns in the source), so a bridge
+// whose blend turns any joint faster than that joint's fastest
+// frame-to-frame turn in the database is not taken.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -58,7 +60,8 @@ bool WindowKept(const BuildState& s, const std::vector<char>& kept, int f) {
                      [](char k) { return k != 0; });
 }
 
-// The pairs of kinds some kept transition already joins.
+// The ordered pairs of kinds some kept transition leads from one to the
+// other.
 std::set<KindPair> JoinedKinds(const BuildState& s) {
   const std::vector<std::string>& labels = *s.clip_labels;
   std::set<KindPair> joined;
@@ -67,9 +70,33 @@ std::set<KindPair> JoinedKinds(const BuildState& s) {
     if (s.node_map[e.from] < 0 || s.node_map[e.to] < 0) continue;
     const std::string& from = labels[s.nodes[e.from].clip];
     const std::string& to = labels[e.clip];
-    if (from != to) joined.insert(PairOf(from, to));
+    if (from != to) joined.emplace(from, to);
   }
   return joined;
+}
+
+// The pairs of kinds (each once, in name order) with kept motion that no
+// kept transition leads between, one way or the other.
+std::set<KindPair> UnjoinedKinds(const BuildState& s,
+                                 const std::vector<char>& kept) {
+  const std::vector<std::string>& labels = *s.clip_labels;
+  std::set<std::string> kinds;
+  for (int c = 0; c < s.db->num_clips(); ++c) {
+    if (labels[c].empty()) continue;
+    if (std::any_of(kept.begin() + s.db->clip_begin(c),
+                    kept.begin() + s.db->clip_end(c),
+                    [](char k) { return k != 0; }))
+      kinds.insert(labels[c]);
+  }
+  const std::set<KindPair> joined = JoinedKinds(s);
+  std::set<KindPair> out;
+  for (const std::string& a : kinds) {
+    for (const std::string& b : kinds) {
+      if (a < b && (!joined.count({a, b}) || !joined.count({b, a})))
+        out.emplace(a, b);
+    }
+  }
+  return out;
 }
 
 // Radians between two unit quaternions.
@@ -134,94 +161,129 @@ bool BlendIsSmooth(const BuildState& s, const SourceMotion& m, int a, int b,
   return true;
 }
 
+// The local minima that could bridge each pair of `pairs`: above the
+// loosest accepted distance, within the cap, between windows that kept
+// stretches of the two kinds arrive at and leave from.
+std::map<KindPair, std::vector<Candidate>> BridgeCandidates(
+    const BuildState& s, const std::vector<char>& kept,
+    const std::set<KindPair>& pairs, double loosest, double cap) {
+  const std::vector<std::string>& labels = *s.clip_labels;
+  std::map<KindPair, std::vector<Candidate>> by_pair;
+  for (const KindPair& p : pairs) by_pair[p];
+  for (const Candidate& c : s.map.local_minima) {
+    if (c.distance <= loosest || c.distance > cap) continue;
+    const std::string& la = labels[s.db->ClipOf(c.a)];
+    const std::string& lb = labels[s.db->ClipOf(c.b)];
+    if (la.empty() || lb.empty() || la == lb) continue;
+    auto it = by_pair.find(PairOf(la, lb));
+    if (it == by_pair.end()) continue;
+    if (!WindowKept(s, kept, c.a) || !WindowKept(s, kept, c.b)) continue;
+    it->second.push_back(c);
+  }
+  return by_pair;
+}
+
+// Adds the best of `minima` (spaced out, aligned both ways, blending smoothly
+// both ways) as bridges for `pair`, at most bridges_per_kind_pair of them;
+// returns the report's line for the pair and counts them into s.report.
+std::string AddBridges(BuildState& s, const SourceMotion& source,
+                       const KindPair& pair,
+                       const std::vector<Candidate>& minima, double loosest) {
+  const GraphBuildOptions& o = *s.options;
+  const std::string head =
+      absl::StrFormat("%s and %s: no transition under the threshold joins them",
+                      pair.first, pair.second);
+  if (minima.empty()) {
+    return absl::StrFormat(
+        "%s, and no bridge: no pair of windows between their kept stretches "
+        "is within %.3f m RMS (--bridge-max-rms)",
+        head, o.bridge_max_rms_m);
+  }
+  std::vector<Candidate> best = o.min_transition_spacing_s > 0
+                                    ? SpaceOut(*s.db, minima, SpacingFrames(s))
+                                    : minima;
+  std::stable_sort(best.begin(), best.end(),
+                   [](const Candidate& x, const Candidate& y) {
+                     return x.distance < y.distance;
+                   });
+  int added = 0, rough = 0;
+  double lo = 0, hi = 0;
+  for (const Candidate& c : best) {
+    if (added == o.bridges_per_kind_pair) break;
+    PlanarTransform forward, backward;
+    // A merge whose shards did not align it (not expected: they align up to
+    // the bridges' cap).
+    if (!AlignBothWays(s, c, forward, backward)) continue;
+    if (!BlendIsSmooth(s, source, c.a, c.b, forward) ||
+        !BlendIsSmooth(s, source, c.b, c.a, backward)) {
+      ++rough;
+      continue;
+    }
+    s.transitions.push_back(
+        RawTransition{c.a, c.b, c.distance, forward, /*bridge=*/true});
+    s.transitions.push_back(
+        RawTransition{c.b, c.a, c.distance, backward, /*bridge=*/true});
+    const double rms = std::sqrt(c.distance / s.window_weight);
+    lo = added == 0 ? rms : std::min(lo, rms);
+    hi = std::max(hi, rms);
+    ++added;
+  }
+  if (added == 0) {
+    return absl::StrFormat(
+        "%s, and no bridge: %d pairs of windows within %.3f m RMS, none "
+        "blending without turning a joint faster than the source does",
+        head, rough, o.bridge_max_rms_m);
+  }
+  s.report.bridges += 2 * added;
+  return absl::StrFormat(
+      "%s; %d bridges each way, RMS %.3f-%.3f m (the loosest transition %.3f "
+      "m; %d rougher blends left out), used only by paths asking for one and "
+      "then the other",
+      head, added, lo, hi, std::sqrt(loosest / s.window_weight), rough);
+}
+
+// Places nodes, connects edges and prunes again for the current transitions.
+absl::Status Rebuild(BuildState& s) {
+  MG_RETURN_IF_ERROR(PlaceNodes(s));
+  MG_RETURN_IF_ERROR(ConnectEdges(s));
+  return PruneGraph(s);
+}
+
 }  // namespace
 
 absl::Status BridgeKinds(BuildState& s) {
   const GraphBuildOptions& o = *s.options;
-  const std::vector<std::string>& labels = *s.clip_labels;
   s.report.bridges = 0;
   s.report.bridge_pairs.clear();
-  if (o.bridges_per_kind_pair <= 0 || !o.prune || labels.empty() ||
+  // Without pruning there is no kept motion to bridge (--no-prune).
+  if (o.bridges_per_kind_pair <= 0 || !o.prune || s.clip_labels->empty() ||
       s.accepted.empty())
     return absl::OkStatus();
-  const ClipDatabase& db = *s.db;
+  const std::vector<char> kept = KeptFrames(s);
+  const std::set<KindPair> pairs = UnjoinedKinds(s, kept);
+  if (pairs.empty()) return absl::OkStatus();
   double loosest = 0;
   for (const Candidate& c : s.accepted) loosest = std::max(loosest, c.distance);
   const double cap = o.bridge_max_rms_m * o.bridge_max_rms_m * s.window_weight;
-  const std::vector<char> kept = KeptFrames(s);
-  const std::set<KindPair> joined = JoinedKinds(s);
-
-  // Candidates per pair of kinds that nothing joins yet.
-  std::map<KindPair, std::vector<Candidate>> by_pair;
-  for (const Candidate& c : s.map.local_minima) {
-    if (c.distance <= loosest || c.distance > cap) continue;
-    const std::string& la = labels[db.ClipOf(c.a)];
-    const std::string& lb = labels[db.ClipOf(c.b)];
-    if (la.empty() || lb.empty() || la == lb) continue;
-    const KindPair pair = PairOf(la, lb);
-    if (joined.count(pair)) continue;
-    if (!WindowKept(s, kept, c.a) || !WindowKept(s, kept, c.b)) continue;
-    by_pair[pair].push_back(c);
-  }
-  if (by_pair.empty()) return absl::OkStatus();
-
-  // The best few of each pair, spaced out, aligned both ways, blending
-  // smoothly both ways.
-  const SourceMotion source(db);
-  for (auto& [pair, minima] : by_pair) {
-    std::vector<Candidate> best = o.min_transition_spacing_s > 0
-                                      ? SpaceOut(db, minima, SpacingFrames(s))
-                                      : minima;
-    std::stable_sort(best.begin(), best.end(),
-                     [](const Candidate& x, const Candidate& y) {
-                       return x.distance < y.distance;
-                     });
-    int added = 0, rough = 0;
-    double lo = 0, hi = 0;
-    for (const Candidate& c : best) {
-      if (added == o.bridges_per_kind_pair) break;
-      PlanarTransform forward, backward;
-      // A merge whose shards did not align it (not expected: they align up
-      // to the bridges' cap).
-      if (!AlignBothWays(s, c, forward, backward)) continue;
-      if (!BlendIsSmooth(s, source, c.a, c.b, forward) ||
-          !BlendIsSmooth(s, source, c.b, c.a, backward)) {
-        ++rough;
-        continue;
-      }
-      s.transitions.push_back(
-          RawTransition{c.a, c.b, c.distance, forward, /*bridge=*/true});
-      s.transitions.push_back(
-          RawTransition{c.b, c.a, c.distance, backward, /*bridge=*/true});
-      const double rms = std::sqrt(c.distance / s.window_weight);
-      lo = added == 0 ? rms : std::min(lo, rms);
-      hi = std::max(hi, rms);
-      ++added;
-    }
-    if (added == 0) {
-      s.report.bridge_pairs.push_back(absl::StrFormat(
-          "%s and %s: no transition under the threshold joins them, and no "
-          "bridge: %d pairs of windows within %.3f m RMS, none blending "
-          "without turning a joint faster than the source does",
-          pair.first, pair.second, rough, o.bridge_max_rms_m));
-      continue;
-    }
-    s.report.bridges += 2 * added;
-    s.report.bridge_pairs.push_back(absl::StrFormat(
-        "%s and %s: no transition under the threshold joins them; %d bridges "
-        "each way, RMS %.3f-%.3f m (the loosest transition %.3f m; %d rougher "
-        "blends left out), used only by paths asking for one and then the "
-        "other",
-        pair.first, pair.second, added, lo, hi,
-        std::sqrt(loosest / s.window_weight), rough));
-  }
+  const std::size_t unbridged = s.transitions.size();
+  const SourceMotion source(*s.db);
+  for (const auto& [pair, minima] :
+       BridgeCandidates(s, kept, pairs, loosest, cap))
+    s.report.bridge_pairs.push_back(
+        AddBridges(s, source, pair, minima, loosest));
   if (s.report.bridges == 0) return absl::OkStatus();
+  MG_RETURN_IF_ERROR(Rebuild(s));
+  // Nodes at the bridges' ends split kept segments; were one to fall on no
+  // cycle, pruning would drop motion it kept before: then no bridges.
+  if (KeptFrames(s) != kept) {
+    s.transitions.resize(unbridged);
+    s.report.bridges = 0;
+    s.report.bridge_pairs = {
+        "no bridges: their nodes would have cut kept motion off its cycles"};
+    return Rebuild(s);
+  }
   s.report.transitions = static_cast<int>(s.transitions.size());
-  // Nodes at the bridges' ends, their edges, and pruning again (which keeps
-  // what it kept: bridges join no component).
-  MG_RETURN_IF_ERROR(PlaceNodes(s));
-  MG_RETURN_IF_ERROR(ConnectEdges(s));
-  return PruneGraph(s);
+  return absl::OkStatus();
 }
 
 }  // namespace motiongraph::build

@@ -99,6 +99,21 @@ std::vector<std::uint8_t> LargestComponentEdges(
   return allowed;
 }
 
+// `allowed` (empty: every edge) with the graph's bridges taken out; empty
+// still when the graph has none.
+std::vector<std::uint8_t> WithoutBridges(const MotionGraph& g,
+                                         std::vector<std::uint8_t> allowed) {
+  const auto edges = g.edges();
+  if (std::none_of(edges.begin(), edges.end(),
+                   [&](const GraphEdge& e) { return g.IsBridge(e); }))
+    return allowed;
+  if (allowed.empty()) allowed.assign(edges.size(), 1);
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    if (g.IsBridge(edges[e])) allowed[e] = 0;
+  }
+  return allowed;
+}
+
 // Whether both clips of `e` carry a label `label_ok` admits (a segment has
 // one clip; a transition leaves one and enters another).
 bool Labelled(const MotionGraph& g, const std::vector<std::uint8_t>& label_ok,
@@ -270,8 +285,9 @@ absl::StatusOr<std::vector<std::uint8_t>> UsableEdges(const MotionGraph& g,
   const std::vector<std::uint8_t> moving =
       LocomotionNodes(g, o.min_locomotion_speed_m_s);
   std::vector<std::uint8_t> core = LocomotionCore(g, moving, allowed);
-  // No locomotion (or none within the labels): use what the labels allow.
-  if (core.empty()) return allowed;
+  // No locomotion (or none within the labels): use what the labels allow,
+  // bridges between kinds never (they join no locomotion core either).
+  if (core.empty()) return WithoutBridges(g, std::move(allowed));
   if (o.labels.empty() && !o.path_labels.empty())
     return AddPathLabelCores(g, o, moving, std::move(core));
   return core;

@@ -301,10 +301,23 @@ absl::StatusOr<Walk> RandomWalk(const MotionGraph& g, double seconds,
   pose.heading_rad = 0.0;
   int frames = 0;
   while (frames < want) {
+    // Any out-edge but a bridge between kinds (GraphTransition::bridge: for
+    // paths that ask for one kind and then the other); pruning left every
+    // node one that is not.
     const auto out = g.out_edges(node);
-    if (out.empty())
+    std::size_t usable = 0;
+    for (int c : out) usable += !g.IsBridge(g.edges()[c]);
+    if (usable == 0)
       return absl::InternalError("random walk reached a node without edges");
-    const int e = out[next() % out.size()];
+    std::size_t pick = next() % usable;
+    int e = -1;
+    for (int c : out) {
+      if (g.IsBridge(g.edges()[c])) continue;
+      if (pick-- == 0) {
+        e = c;
+        break;
+      }
+    }
     const GraphEdge& edge = g.edges()[e];
     PlacedEdge placed{e, pose, edge.num_frames};
     if (walk.edges.empty())

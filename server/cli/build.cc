@@ -376,7 +376,8 @@ void AddBuildInputOptions(CLI::App* cmd, BuildInputArgs& a) {
   cmd->add_option("--bridges", a.build.bridges_per_kind_pair,
                   "Bridge transitions (each way) between two labels that no "
                   "transition under the threshold joins, used only by paths "
-                  "asking for one and then the other; 0 for none")
+                  "asking for one and then the other; 0 for none (none with "
+                  "--no-prune either)")
       ->capture_default_str();
   cmd->add_option("--bridge-max-rms", a.build.bridge_max_rms_m,
                   "Largest RMS point distance of a bridge (m)")

@@ -132,9 +132,8 @@ void PrintMetrics(const SynthesisMetrics& m, const Skeleton& skeleton,
         "  labels: %d of %d frames played another kind of motion than the "
         "path asks for there (a switch takes some frames; many more mean no "
         "walk leads from one kind to the other: `motiongraph inspect` on the "
-        "graph says which do; a higher --threshold, or bridges (build "
-        "--bridges, "
-        "--bridge-max-rms), may connect them)\n",
+        "graph says which do; a higher --threshold, or bridges "
+        "(build --bridges, --bridge-max-rms), may connect them)\n",
         m.label_mismatch_frames, m.frames);
   }
   std::printf("  outcome: %s\n", OutcomeLine(m).c_str());

@@ -388,7 +388,10 @@ TEST_F(AppControllerTest, MotionKindGoesIntoTheSearchLabels) {
 // (path_labels, one per segment), not for one kind throughout; a segment
 // drawn with Motion's choice takes that choice.
 TEST_F(AppControllerTest, APathOfSeveralKindsSendsPathLabels) {
-  ConnectOk();
+  v1::GraphSummary walk_run = Graph("walk-run");
+  walk_run.add_labels("walk");
+  walk_run.add_labels("run");
+  ConnectOk({walk_run});
   PathEditor& editor = state_.path.editor;
   editor.SetPoints({{0, 0}, {0, 5}, {0, 10}, {0, 15}}, "walk");
   editor.BeginStroke({0, 20}, /*append=*/true, "run");
@@ -408,6 +411,29 @@ TEST_F(AppControllerTest, APathOfSeveralKindsSendsPathLabels) {
   EXPECT_EQ(net_.last_synthesize.path_labels_size(), 0);
   ASSERT_EQ(net_.last_synthesize.search().labels_size(), 1);
   EXPECT_EQ(net_.last_synthesize.search().labels(0), "run");
+}
+
+// A path file's kinds on a graph without them (they were sent, and the server
+// refused the request: path_labels[0] "walk" is not a label of graph ...):
+// the parts asking for a kind the graph lacks ask for none, and a notice
+// says so.
+TEST_F(AppControllerTest, KindsTheGraphLacksAskForNone) {
+  v1::GraphSummary walks = Graph("walks");
+  walks.add_labels("walk");
+  ConnectOk({walks});
+  PathEditor& editor = state_.path.editor;
+  editor.SetPoints({{0, 0}, {0, 5}, {0, 10}}, "walk");
+  editor.BeginStroke({0, 15}, /*append=*/true, "run");
+  editor.StrokeTo({0, 15});
+  ASSERT_TRUE(editor.EndStroke());
+  ASSERT_OK(Generate(state_, net_));
+  const v1::SynthesizeRequest& r = net_.last_synthesize;
+  EXPECT_EQ(r.path_labels_size(), 0);
+  ASSERT_EQ(r.search().labels_size(), 1) << "walk throughout";
+  EXPECT_EQ(r.search().labels(0), "walk");
+  EXPECT_THAT(NoticeTexts(state_),
+              ::testing::HasSubstr("Graph 'walks' has no run: those parts of "
+                                   "the path ask for no kind"));
 }
 
 TEST_F(AppControllerTest, SpeedKeysKeepTheDirectionAndLeaveZero) {

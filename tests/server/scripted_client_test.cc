@@ -65,6 +65,11 @@ TEST_F(ScriptedClientTest, PythonClientListsAndWritesACircleBvh) {
   ASSERT_EQ(list.exit_code, 0) << list.output;
   EXPECT_THAT(list.output,
               ::testing::HasSubstr("walk-run: skeleton 16, 30 Hz, 90 clips"));
+  // Which kinds lead to which (GraphSummary.kind_reach): over its bridges.
+  EXPECT_THAT(list.output,
+              ::testing::ContainsRegex("a walk leads from: walk to run yes, "
+                                       "run to walk yes; [1-9][0-9]* bridges "
+                                       "between kinds"));
 
   ScratchDir dir("python");
   const CommandResult circle =

@@ -74,6 +74,80 @@ TEST_F(GraphShardsTest, MergedShardsAreByteIdenticalToOneProcessBuilds) {
   }
 }
 
+TEST_F(GraphShardsTest, PartFilesRoundTripAndRefuseCorruption) {
+  ASSERT_OK_AND_ASSIGN(
+      ShardPart p, BuildShard(*sources_->db, {}, GraphBuildOptions{}, "info", 1,
+                              2, {"--fps", "30"}));
+  const std::string bytes = SerializeShardPart(p);
+  ASSERT_OK_AND_ASSIGN(ShardPart q, ParseShardPart(bytes, "p.mgpart"));
+  EXPECT_EQ(SerializeShardPart(q), bytes);
+  EXPECT_EQ(q.shard, 1);
+  EXPECT_EQ(q.shards, 2);
+  EXPECT_EQ(q.arguments, (std::vector<std::string>{"--fps", "30"}));
+  ASSERT_FALSE(q.minima.empty());
+  EXPECT_EQ(q.minima.back().minimum, p.minima.back().minimum);
+
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] ^= 0x10;
+  EXPECT_STATUS(ParseShardPart(flipped, "p.mgpart"),
+                absl::StatusCode::kDataLoss, "p.mgpart: part file checksum");
+  EXPECT_STATUS(ParseShardPart(bytes.substr(0, bytes.size() - 9), "p.mgpart"),
+                absl::StatusCode::kDataLoss, "p.mgpart: truncated part file");
+  std::string graph_magic = bytes;
+  graph_magic.replace(0, 6, "MGRAPH");
+  EXPECT_STATUS(ParseShardPart(graph_magic, "g.mgraph"),
+                absl::StatusCode::kInvalidArgument,
+                "g.mgraph: not a motiongraph part file");
+  std::string version = bytes;
+  version[8] = 9;
+  EXPECT_STATUS(ParseShardPart(version, "p.mgpart"),
+                absl::StatusCode::kInvalidArgument, "part file version 9");
+}
+
+TEST_F(GraphShardsTest, IncompleteMixedOrForeignSetsAreRefused) {
+  const GraphBuildOptions o;
+  ASSERT_OK_AND_ASSIGN(std::vector<ShardPart> parts, Shards(o, 3, "info"));
+  const std::vector<std::string> names = Names(3);
+  auto check = [&](std::vector<ShardPart> set) {
+    return CheckShardSet(set, names);
+  };
+  EXPECT_OK(check(parts));
+  EXPECT_STATUS(check({parts[0], parts[2]}), absl::StatusCode::kNotFound,
+                "shard 1 of 3 missing (have 0, 2)");
+  EXPECT_STATUS(check({parts[1]}), absl::StatusCode::kNotFound,
+                "shards 0, 2 of 3 missing (have 1)");
+  EXPECT_STATUS(check({parts[0], parts[0], parts[2]}),
+                absl::StatusCode::kFailedPrecondition,
+                "part-0.mgpart and part-1.mgpart are both shard 0 of 3");
+  EXPECT_STATUS(check({}), absl::StatusCode::kInvalidArgument, "no part");
+  ShardPart other = parts[1];
+  other.build_info = "threshold: rms 0.05 m";
+  EXPECT_STATUS(check({parts[0], other, parts[2]}),
+                absl::StatusCode::kFailedPrecondition,
+                "part-1.mgpart was built with other options or inputs than "
+                "part-0.mgpart: 'threshold: rms 0.05 m' in part-1.mgpart vs "
+                "'info' in part-0.mgpart");
+  other = parts[1];
+  other.arguments = {"--fps", "60"};
+  EXPECT_STATUS(check({parts[0], other, parts[2]}),
+                absl::StatusCode::kFailedPrecondition, "other arguments");
+  ASSERT_OK_AND_ASSIGN(std::vector<ShardPart> halves, Shards(o, 2, "info"));
+  EXPECT_STATUS(check({parts[0], halves[1], parts[2]}),
+                absl::StatusCode::kFailedPrecondition,
+                "part-1.mgpart is shard 1 of 2 but part-0.mgpart is of 3");
+  // The merge's own inputs must be the shards' ones.
+  EXPECT_STATUS(MergeShards(*sources_->db, {}, o, "other info", parts, names),
+                absl::StatusCode::kFailedPrecondition,
+                "differ from those the parts were built with: 'other info' in "
+                "these inputs vs 'info' in the parts");
+  ASSERT_OK_AND_ASSIGN(GraphSources fewer,
+                       testing::Subject16("16_1[1-5]", 30.0));
+  EXPECT_STATUS(MergeShards(*fewer.db, {}, o, "info", parts, names),
+                absl::StatusCode::kFailedPrecondition, "these inputs make");
+  EXPECT_STATUS(BuildShard(*sources_->db, {}, o, "info", 2, 2, {}),
+                absl::StatusCode::kInvalidArgument, "shard 2/2");
+}
+
 // Bridges between kinds use minima above a fixed threshold, so shards align
 // those too: a labelled build with bridges merges to the same bytes (walks
 // and runs of subject 16, which no transition under 0.145 m joins).

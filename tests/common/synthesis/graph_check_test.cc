@@ -89,8 +89,8 @@ TEST(GraphCheckTest, KindsThatNeverMeetAreNamedUnlessBridged) {
                         "from run to walk"));
   EXPECT_THAT(check.warnings[0], HasSubstr("loosen --threshold"));
   EXPECT_THAT(check.warnings[0], HasSubstr("--bridge-max-rms"));
-  // Their closest pairs above the threshold all blend roughly (a joint turns
-  // faster than it does in the source): still no bridge, still the warning.
+  // With the default bridges: their closest pairs above the threshold lie
+  // beyond the bridges' 0.2 m cap: still no bridge, still the warning.
   const GraphCheck rough = Check(Graph(kWalksAndRuns, true));
   ASSERT_EQ(rough.warnings.size(), 1u);
   // The server's `walk-run` clips have bridges that blend smoothly.

@@ -726,6 +726,10 @@ TEST(PathSearchLabelsTest, BridgesKeepTheSearchExact) {
     EXPECT_DOUBLE_EQ(ex.total_error_m2, bnb.total_error_m2);
     for (const PlacedEdge& pe : bnb.walk.edges)
       crossed += built->graph.IsBridge(built->graph.edges()[pe.edge]);
+    // A random walk asks for no kind: it never takes a bridge.
+    ASSERT_OK_AND_ASSIGN(Walk random, RandomWalk(built->graph, 60.0, seed));
+    for (const PlacedEdge& pe : random.edges)
+      EXPECT_FALSE(built->graph.IsBridge(built->graph.edges()[pe.edge]));
   }
   std::printf("[search] %d bridged graphs, %d bridges crossed\n", bridged,
               crossed);
@@ -747,7 +751,17 @@ TEST(PathSearchLabelsTest, ARunIsRunWhereTheWalksNeverBlendIntoRuns) {
     labels.push_back(c.name >= "16_35" ? "run" : "walk");
   GraphBuildOptions b;
   b.accept = AcceptRule::kAuto;
-  // No bridges between the kinds (the default adds some: below).
+  // No bridges between the kinds: with the default ones there are none
+  // either, the closest pairs above the threshold (0.184-0.200 m) all blend
+  // roughly (a joint would turn faster than it ever does in the source;
+  // taken, they made the fastest joint 1.5x its fastest), and the build says
+  // so.
+  ASSERT_OK_AND_ASSIGN(BuiltGraph rough, BuildMotionGraph(*src.db, labels, b));
+  EXPECT_EQ(rough.report.bridges, 0);
+  ASSERT_EQ(rough.report.bridge_pairs.size(), 1u);
+  EXPECT_THAT(rough.report.bridge_pairs[0],
+              ::testing::HasSubstr("none blending without turning a joint "
+                                   "faster than the source does"));
   b.bridges_per_kind_pair = 0;
   ASSERT_OK_AND_ASSIGN(BuiltGraph built, BuildMotionGraph(*src.db, labels, b));
   const MotionGraph& g = built.graph;
