@@ -176,6 +176,18 @@ std::string SidecarJson(const AppState& state, const SceneFrame& frame,
   json.Key("contact_frames").Int(contact_frames);
   json.Key("planted_now").Int(PlantedAt(stream, state.playback.clock.Blend()));
   json.Key("time_s").Number(state.playback.clock.time_s());
+  // The motion kinds the path asks for, in order (one entry per stretch), and
+  // the summary's frames of another kind (-1 before a summary).
+  json.Key("path_kinds").BeginArray();
+  const std::vector<std::string> kinds = PathKinds(state);
+  for (std::size_t i = 0; i < kinds.size(); ++i) {
+    if (i == 0 || kinds[i] != kinds[i - 1]) json.String(kinds[i]);
+  }
+  json.EndArray();
+  json.Key("label_mismatch_frames")
+      .Int(stream.summary()
+               ? stream.summary()->metrics().label_mismatch_frames()
+               : -1);
   json.Key("shader_error").String(state.render.shader_error);
   json.Key("windows").BeginArray();
   for (const ScreenRect& r : windows) {

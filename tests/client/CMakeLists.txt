@@ -38,6 +38,7 @@ foreach(case
     ClientEndToEndTest.CirclePathShowsSkeletonPathAndTrail
     ClientEndToEndTest.ServerGoneShowsTheErrorAndExitsUnreachable
     ClientEndToEndTest.RandomWalkShowsTheSkeleton
+    ClientEndToEndTest.APathFileAskingToWalkThenRunIsServed
     ClientEndToEndTest.DriveWithKeysTurnsTheCharacterLeftOnScreen
     ClientEndToEndTest.ShaderCompileErrorIsReportedWithTheLog
     ClientSecurityEndToEndTest.TlsWithTokenConnectsAndSynthesizes

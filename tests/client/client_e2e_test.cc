@@ -116,6 +116,27 @@ TEST_F(ClientEndToEndTest, RandomWalkShowsTheSkeleton) {
   EXPECT_EQ(sidecar.Find("path")->array().size(), 0u);
 }
 
+// Walk here, run there from a path file: its per-segment labels are kept
+// (the client dropped them and the run was walked) and sent, and the
+// server's walk-run serves both over its bridges.
+TEST_F(ClientEndToEndTest, APathFileAskingToWalkThenRunIsServed) {
+  const std::string file = *dir_ + "/walk_run.json";
+  ASSERT_OK(WriteFileAtomically(
+      file, R"({"points": [[0, 0], [0, 6], [1, 8], [3, 9], [12, 9]],)"
+            R"( "labels": ["walk", "walk", "run", "run"]})"));
+  const int code = RunClient("kinds", {"--server", *address_, "--path", file,
+                                       "--wait-summary", "--frames", "60"});
+  ASSERT_EQ(code, kExitOk) << ClientLog();
+  const JsonValue sidecar = Sidecar();
+  const auto& kinds = sidecar.Find("path_kinds")->array();
+  ASSERT_EQ(kinds.size(), 2u);
+  EXPECT_EQ(kinds[0].string(), "walk");
+  EXPECT_EQ(kinds[1].string(), "run");
+  const double mismatched = sidecar.Find("label_mismatch_frames")->number();
+  EXPECT_GE(mismatched, 0) << "a summary arrived";
+  EXPECT_LT(mismatched, 0.1 * sidecar.Find("frames_received")->number());
+}
+
 // Drive mode with synthesized keys: W (forward, where the camera looks) for
 // 3 s, then A (left) for 3 s, over a real Steer stream. The root must have
 // moved and turned left by about 90°, and on screen the played trail must run
