@@ -600,6 +600,23 @@ TEST(PathSearchTest, AWalkCirclingTheEndIsEnded) {
 namespace motiongraph {
 namespace {
 
+// A random database of four clips labelled "a", "a", "b", "b", built keeping
+// the best `keep_fraction` of local minima, with `bridges` per pair of kinds
+// (of any RMS distance: random clips are far apart).
+absl::StatusOr<BuiltGraph> LabelledRandomGraph(std::uint32_t seed,
+                                               double keep_fraction,
+                                               int bridges) {
+  auto db = testing::RandomDatabase(seed, 4, 40);
+  if (db == nullptr) return absl::InternalError("no random database");
+  GraphBuildOptions b;
+  b.window_s = 0.3;
+  b.accept = AcceptRule::kBestFraction;
+  b.keep_fraction = keep_fraction;
+  b.bridges_per_kind_pair = bridges;
+  b.bridge_max_rms_m = 10;
+  return BuildMotionGraph(*db, {"a", "a", "b", "b"}, b);
+}
+
 // Random graphs whose first two clips are "a" and last two "b": a path that
 // asks for "a" then "b" gets more frames of the kind it asks for than one that
 // asks for nothing, and branch and bound stays exact with the label costs.
@@ -609,17 +626,10 @@ TEST(PathSearchLabelsTest, PathLabelsAreServedAndTheSearchStaysExact) {
   int without = 0, with = 0, frames = 0, compared = 0;
   std::int64_t expansions_with = 0, expansions_without = 0;
   for (std::uint32_t seed = 1; seed <= 12; ++seed) {
-    auto db = testing::RandomDatabase(seed, 4, 40);
-    ASSERT_NE(db, nullptr);
-    GraphBuildOptions b;
-    b.window_s = 0.3;
-    b.accept = AcceptRule::kBestFraction;
-    b.keep_fraction = 0.35;
     // Without bridges, which a path-labelled search may use and a plain one
     // not (so the recount below would not be the plain walk's): with them,
     // BridgesKeepTheSearchExact.
-    b.bridges_per_kind_pair = 0;
-    auto built = BuildMotionGraph(*db, {"a", "a", "b", "b"}, b);
+    auto built = LabelledRandomGraph(seed, 0.35, /*bridges=*/0);
     if (!built.ok()) continue;
     const EdgeTracks tracks = EdgeTracks::Build(built->graph);
     ASSERT_OK_AND_ASSIGN(Path path, Path::FromPolyline(LinePath(6.0), 0.01));
@@ -697,14 +707,8 @@ TEST(PathSearchLabelsTest, PathLabelsAreServedAndTheSearchStaysExact) {
 TEST(PathSearchLabelsTest, BridgesKeepTheSearchExact) {
   int bridged = 0, crossed = 0;
   for (std::uint32_t seed = 1; seed <= 12; ++seed) {
-    auto db = testing::RandomDatabase(seed, 4, 40);
-    ASSERT_NE(db, nullptr);
-    GraphBuildOptions b;
-    b.window_s = 0.3;
-    b.accept = AcceptRule::kBestFraction;
-    b.keep_fraction = 0.2;
-    b.bridge_max_rms_m = 10;
-    auto built = BuildMotionGraph(*db, {"a", "a", "b", "b"}, b);
+    auto built = LabelledRandomGraph(seed, 0.2,
+                                     GraphBuildOptions{}.bridges_per_kind_pair);
     if (!built.ok() || built->report.bridges == 0) continue;
     ++bridged;
     const EdgeTracks tracks = EdgeTracks::Build(built->graph);
