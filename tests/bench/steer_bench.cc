@@ -10,8 +10,9 @@
 //     45° of the new direction, and the slowest root speed in between (a
 //     stall is a speed below 0.2 m/s).
 //  3. Speed: walk (1.2 m/s) <-> run (3.5 m/s) and slow <-> fast walk (0.9 <->
-//     1.6 m/s) with the motion kind left free: motion time to 90% of the
-//     change of root speed.
+//     1.6 m/s) with the motion kind left free, and walk <-> run with each
+//     input naming its kind (as Drive mode's Shift does; on graphs labelled
+//     walk and run): motion time to 90% of the change of root speed.
 //  4. Continuity: largest jump over the source's own p99 frame-to-frame
 //     motion (steering_metrics.h), foot sliding.
 //  5. Cost: thread CPU per second of motion, per search, and the longest
@@ -21,6 +22,7 @@
 //                    [--seed N] [--planner mm|bnb|both]
 // Without --graph the graph is built from $MOTIONGRAPH_DATA with the labels
 // in deploy/graphs/subject16.labels (about 2 s).
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <random>
@@ -71,17 +73,28 @@ Scenario Turns(const char* name, int changes, double angle_rad, double speed,
   return s;
 }
 
-// Speed changes straight ahead between `a` and `b` m/s every 3 s.
-Scenario Speeds(const char* name, int changes, double a, double b) {
+// Speed changes straight ahead between `a` and `b` m/s every 3 s, each input
+// naming its motion kind (`label_a`, `label_b`: indices into the graph's
+// labels, as Drive mode's Shift asks for "run"; -1 leaves the kind free).
+Scenario Speeds(const char* name, int changes, double a, double b,
+                int label_a = -1, int label_b = -1) {
   Scenario s{name, {}, 0};
-  s.timeline.push_back({0.0, Heading(0, a)});
+  s.timeline.push_back({0.0, Heading(0, a, label_a)});
   double t = 3.0;
   for (int i = 0; i < changes; ++i) {
-    s.timeline.push_back({t, Heading(0, i % 2 == 0 ? b : a)});
+    s.timeline.push_back(
+        {t, i % 2 == 0 ? Heading(0, b, label_b) : Heading(0, a, label_a)});
     t += 3.0;
   }
   s.duration_s = t;
   return s;
+}
+
+// Index of `name` among the graph's labels, or -1.
+int LabelIndex(const MotionGraph& g, const std::string& name) {
+  const auto labels = g.labels();
+  const auto it = std::find(labels.begin(), labels.end(), name);
+  return it == labels.end() ? -1 : static_cast<int>(it - labels.begin());
 }
 
 void PrintLatencies(const char* what, std::vector<double> v, int total) {
@@ -264,12 +277,18 @@ int Main(int argc, char** argv) {
         "source clips' fastest 90%% of a %.1f -> %.1f m/s change: %.3f s\n",
         from, to, FastestSourceChange(graph->graph, from, to));
   }
-  const std::vector<Scenario> scenarios = {
+  std::vector<Scenario> scenarios = {
       Turns("turns 90 deg at 1.3 m/s", a.changes, kPi / 2, 1.3, a.seed),
       Turns("reversals at 1.3 m/s", a.changes / 3, kPi, 1.3, a.seed + 1),
       Speeds("speed walk 1.2 <-> run 3.5 m/s", a.changes / 3, 1.2, 3.5),
       Speeds("speed walk 0.9 <-> 1.6 m/s", a.changes / 3, 0.9, 1.6),
   };
+  const int walk = LabelIndex(graph->graph, "walk");
+  const int run = LabelIndex(graph->graph, "run");
+  if (walk >= 0 && run >= 0) {
+    scenarios.push_back(Speeds("speed walk 1.2 <-> run 3.5 m/s, labelled",
+                               a.changes / 3, 1.2, 3.5, walk, run));
+  }
   for (SteerPlanner planner :
        {SteerPlanner::kMotionMatching, SteerPlanner::kBranchAndBound}) {
     if ((a.planner == "mm" && planner != SteerPlanner::kMotionMatching) ||
