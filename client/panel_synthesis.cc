@@ -123,11 +123,13 @@ void DrawStrokeKind(AppState& state) {
       for (const auto& k : summary->kind_reach()) {
         if (k.from() == parts[i - 1].first && k.to() == parts[i].first &&
             !k.reachable()) {
-          ImGui::TextColored(kColorWarn,
-                             "%s has no way from %s to %s: that part will "
-                             "play %s",
-                             summary->name().c_str(), k.from().c_str(),
-                             k.to().c_str(), k.from().c_str());
+          ImGui::PushStyleColor(ImGuiCol_Text, kColorWarn);
+          ImGui::TextWrapped(
+              "%s has no way from %s to %s: that part will "
+              "play %s",
+              summary->name().c_str(), k.from().c_str(), k.to().c_str(),
+              k.from().c_str());
+          ImGui::PopStyleColor();
         }
       }
     }
