@@ -256,9 +256,7 @@ absl::Status BridgeKinds(BuildState& s) {
   s.report.bridges = 0;
   s.report.bridge_pairs.clear();
   // Without pruning there is no kept motion to bridge (--no-prune).
-  if (o.bridges_per_kind_pair <= 0 || !o.prune || s.clip_labels->empty() ||
-      s.accepted.empty())
-    return absl::OkStatus();
+  if (!MayBridge(s) || s.accepted.empty()) return absl::OkStatus();
   const std::vector<char> kept = KeptFrames(s);
   const std::set<KindPair> pairs = UnjoinedKinds(s, kept);
   if (pairs.empty()) return absl::OkStatus();

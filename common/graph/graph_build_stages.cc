@@ -65,9 +65,21 @@ bool ThresholdIsLocal(const GraphBuildOptions& o) {
   return o.accept == AcceptRule::kMaxRms;
 }
 
-double MaxAlignedDistance(const BuildState& s) {
+bool MayBridge(const BuildState& s) {
   const GraphBuildOptions& o = *s.options;
-  const double bridge = o.bridges_per_kind_pair > 0 ? o.bridge_max_rms_m : 0;
+  if (o.bridges_per_kind_pair <= 0 || !o.prune) return false;
+  const std::vector<std::string>& labels = *s.clip_labels;
+  const auto first =
+      std::find_if(labels.begin(), labels.end(),
+                   [](const std::string& l) { return !l.empty(); });
+  return first != labels.end() &&
+         std::any_of(first, labels.end(), [&](const std::string& l) {
+           return !l.empty() && l != *first;
+         });
+}
+
+double MaxAlignedDistance(const BuildState& s) {
+  const double bridge = MayBridge(s) ? s.options->bridge_max_rms_m : 0;
   return std::max(MaxDistance(s), bridge * bridge * s.window_weight);
 }
 

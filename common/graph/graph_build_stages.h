@@ -141,8 +141,14 @@ ThresholdSelectInput ThresholdInput(const BuildState& s);
 // RMS threshold decides each minimum alone; "best X%" needs them all).
 bool ThresholdIsLocal(const GraphBuildOptions& o);
 
+// Whether the build may add bridges (graph_bridges.cc): they are on, it
+// prunes, and clips carry at least two different labels.
+bool MayBridge(const BuildState& s);
+
 // With a local threshold, the largest D a minimum may have to be used: the
-// threshold's, or a bridge's (GraphBuildOptions::bridge_max_rms_m).
+// threshold's, or a bridge's (GraphBuildOptions::bridge_max_rms_m) when the
+// build may add them (an unlabelled build's shards align no more than before
+// bridges).
 double MaxAlignedDistance(const BuildState& s);
 
 // The alignments of minimum `c`'s two transitions: computed, or in a merge

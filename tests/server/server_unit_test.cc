@@ -23,15 +23,18 @@ namespace {
 
 using std::chrono::milliseconds;
 
+// Sets `flag` when it goes out of scope, so blocked pool tasks are released
+// even when an assertion returns early.
+struct SetOnExit {
+  std::atomic<bool>& flag;
+  ~SetOnExit() { flag = true; }
+};
+
 TEST(WorkerPoolTest, RefusesAtOnceWhenWorkersAndQueueAreFull) {
   std::atomic<bool> release{false};
   std::atomic<int> ran{0};
   WorkerPool pool(2, 1);
-  // Release the blockers even when an assertion returns early.
-  struct Release {
-    std::atomic<bool>& flag;
-    ~Release() { flag = true; }
-  } release_on_exit{release};
+  SetOnExit release_on_exit{release};
   auto blocker = [&] {
     while (!release.load()) std::this_thread::sleep_for(milliseconds(1));
     ++ran;
@@ -57,10 +60,7 @@ TEST(WorkerPoolTest, AReleasedWorkerTakesTheNextTaskWhenItIsBack) {
   std::atomic<bool> released{false}, finish{false};
   std::atomic<int> ran{0};
   WorkerPool pool(1, 0);
-  struct Finish {
-    std::atomic<bool>& flag;
-    ~Finish() { flag = true; }
-  } finish_on_exit{finish};
+  SetOnExit finish_on_exit{finish};
   ASSERT_TRUE(pool.TrySubmit([&] {
     WorkerPool::ReleaseCurrentTask();
     WorkerPool::ReleaseCurrentTask();  // Once per task: the second is a no-op.
@@ -145,10 +145,7 @@ TEST(StreamQueueTest, DeliversInOrderThenFinished) {
 
 TEST(WorkerPoolTest, AbandonedQueuedTasksGiveWayToLiveOnes) {
   std::atomic<bool> release{false};
-  struct Release {
-    std::atomic<bool>& flag;
-    ~Release() { flag = true; }
-  } release_on_exit{release};
+  SetOnExit release_on_exit{release};
   WorkerPool pool(1, 1);
   std::atomic<int> ran{0};
   ASSERT_TRUE(pool.TrySubmit([&] {
